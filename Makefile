@@ -1,0 +1,29 @@
+# Two commands do all the setup: `make train` (main job) and `make test` (the suite).
+# Both create or reuse .venv and install the pinned versions from requirements-lock.txt.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.PHONY: train test tensorboard venv clean
+
+$(STAMP): requirements-lock.txt setup.cfg pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -r requirements-lock.txt
+	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+train: $(STAMP)
+	$(PY) -m sb3_rkhs.train
+
+test: $(STAMP)
+	$(PY) -m pytest -q tests
+
+tensorboard: $(STAMP)
+	$(VENV)/bin/tensorboard --logdir runs
+
+clean:
+	rm -rf $(VENV) runs *.egg-info

@@ -1,0 +1,28 @@
+"""The paper's four benchmark tasks as Gymnasium environments, registered under the ``rkhs`` namespace.
+
+Importing this package (or :mod:`sb3_rkhs`) registers ``rkhs/Toy-v0``, ``rkhs/MountainCar-v0``,
+``rkhs/PendulumSwingup-v0`` and ``rkhs/Quadcopter-v0``; Gymnasium 1.x has no plugin loading, so
+registration happens at import time. ``max_episode_steps`` is the paper's horizon for each task.
+"""
+
+from gymnasium.envs.registration import register, registry
+
+#: id -> (entry point, horizon)
+ENV_SPECS = {
+    "rkhs/Toy-v0": ("envs.toy:ToyEnv", 20),
+    "rkhs/MountainCar-v0": ("envs.mountain_car:MountainCarEnv", 100),
+    "rkhs/PendulumSwingup-v0": ("envs.pendulum:PendulumSwingupEnv", 400),
+    "rkhs/Quadcopter-v0": ("envs.quadcopter:QuadcopterEnv", 50),
+}
+
+
+def register_envs() -> None:
+    """Register every ``rkhs/*`` id with Gymnasium (idempotent)."""
+    for env_id, (entry_point, horizon) in ENV_SPECS.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry_point, max_episode_steps=horizon)
+
+
+register_envs()
+
+__all__ = ["ENV_SPECS", "register_envs"]
