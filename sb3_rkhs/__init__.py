@@ -1,0 +1,11 @@
+"""sb3-rkhs: policies in vector-valued RKHS (Lever & Stafford, AISTATS 2015) for Stable-Baselines3.
+
+Importing the package registers the ``rkhs/*`` environments (see :mod:`envs`).
+"""
+
+import envs  # noqa: F401  (registers rkhs/Toy-v0, rkhs/MountainCar-v0, rkhs/PendulumSwingup-v0, rkhs/Quadcopter-v0)
+from sb3_rkhs.rkhs_ac import RKHSActorCritic, RKHSPolicy
+
+__version__ = "0.1.0"
+
+__all__ = ["RKHSActorCritic", "RKHSPolicy", "__version__"]

@@ -1,0 +1,1 @@
+"""The actor-critic loop pieces shared by every kernel controller."""

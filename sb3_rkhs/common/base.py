@@ -1,0 +1,553 @@
+"""The compatible actor-critic loop (paper Algorithm 1), written once for every kernel controller.
+
+:class:`BaseKernelActorCritic` is a Stable-Baselines3 ``BaseAlgorithm`` with a non-parametric
+policy. One iteration collects whole episodes, computes returns-to-go, fits the baseline and the
+compatible critic, asks the subclass for the policy-gradient direction, picks a step size, lets the
+subclass apply the step, and updates σ. Subclasses differ only in the policy representation: they
+implement the few hooks marked "policy representation" below.
+"""
+
+import sys
+import time
+from abc import abstractmethod
+from collections.abc import Callable
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.base_class import BaseAlgorithm, maybe_make_env
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.save_util import load_from_zip_file
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from stable_baselines3.common.utils import safe_mean
+
+from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CriticFit, compatible_gram, fit_critic
+from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
+from sb3_rkhs.common.policies import BaseGaussianPolicy, check_box_spaces
+from sb3_rkhs.common.rollout import EpisodeBatch, discounted_returns
+from sb3_rkhs.common.schedules import SIGMA_MODES, as_schedule, log_sigma_gradient
+
+SelfBaseKernelActorCritic = TypeVar("SelfBaseKernelActorCritic", bound="BaseKernelActorCritic")
+
+STEP_SIZE_MODES = ("importance", "line_search")
+GRADIENTS = ("vanilla", "natural")
+
+
+class BaseKernelActorCritic(BaseAlgorithm):
+    """Compatible actor-critic with a Gaussian policy N(c + h(s), diag σ²) (paper Algorithm 1).
+
+    Step sizes are expressed in action half-ranges: the gradient direction is normalised so that
+    its largest change of the mean over the batch's states is one half-range of that action
+    dimension, and η is the step in those units. This makes one grid serve every task.
+
+    :param policy: the policy class or its registered name
+    :param env: the environment (a Gymnasium env, a VecEnv or a registered id)
+    :param gamma: discount factor γ in (0, 1]
+    :param n_episodes: whole episodes collected per iteration (rounded up to a multiple of the number of envs)
+    :param step_size: ``"importance"`` (per-decision self-normalised importance sampling of the
+        line-search grid on the current batch, no extra env steps), ``"line_search"`` (each
+        candidate is scored on fresh episodes; those env steps count in ``num_timesteps``), or a
+        fixed step: a float, an SB3 schedule or a ``"lin_X"`` string
+    :param n_step_candidates: size of the line-search grid η_k = 0.01 (1.1^k − 1) + 1e-7
+    :param line_search_episodes: episodes per candidate with ``step_size="line_search"``
+    :param line_search_deterministic: score rollout candidates with their mean action (True) or by sampling
+    :param min_ess_fraction: the importance line search considers candidates only until the
+        effective sample size of the episode weights falls below this fraction of the episodes
+    :param sigma_init: initial σ as a fraction of each action half-range; with ``sigma_mode="schedule"``
+        a schedule (callable or ``"lin_X"``) of that fraction
+    :param sigma_mode: ``"decay"`` (σ ← max(σ_min, σ·decay) per iteration), ``"schedule"``, or
+        ``"gradient"`` (a likelihood-ratio step on log σ)
+    :param sigma_decay: multiplicative σ decay per iteration, in (0, 1]
+    :param sigma_min: floor of σ as a fraction of the half-range
+    :param sigma_lr: step on log σ in ``"gradient"`` mode
+    :param baseline: ``"kernel"`` (V fitted jointly with the critic on K_V + K_h), ``"constant"`` or ``"none"``
+    :param critic: ``"ridge"`` or ``"kmp"`` (kernel matching pursuit) fit of the compatible critic
+    :param critic_ridge: ridge of the critic fit, in units of the return variance
+    :param critic_max_centres: budget of points of the KMP critic
+    :param gradient: ``"vanilla"`` (paper eq. 12, coefficients Â(z_t)Σ⁻¹(a_t − h(s_t))) or
+        ``"natural"`` (the compatible critic's weights, the natural gradient; Kakade 2001)
+    :param bootstrap_truncated: bootstrap returns with V where an episode is truncated, not terminated
+    :param policy_kwargs: keyword arguments of the policy (the representation: kernel, bandwidth, B, ...)
+    :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``
+    :param tensorboard_log: TensorBoard log folder
+    :param seed: random seed
+    :param verbose: 0 none, 1 training information, 2 debug
+    :param device: torch device (the numerics are numpy; torch is used only by the save format)
+    :param _init_setup_model: whether to build the policy at construction
+    """
+
+    policy_aliases: ClassVar[dict[str, type]] = {}
+    policy: BaseGaussianPolicy
+
+    def __init__(
+        self,
+        policy: str | type[BaseGaussianPolicy],
+        env: GymEnv | str | None,
+        gamma: float = 0.99,
+        n_episodes: int = 10,
+        step_size: str | float | Schedule = "importance",
+        n_step_candidates: int = 50,
+        line_search_episodes: int = 1,
+        line_search_deterministic: bool = True,
+        min_ess_fraction: float = 0.3,
+        sigma_init: float | str | Schedule = 0.5,
+        sigma_mode: str = "decay",
+        sigma_decay: float = 0.93,
+        sigma_min: float = 0.02,
+        sigma_lr: float = 0.1,
+        baseline: str = "kernel",
+        critic: str = "ridge",
+        critic_ridge: float = 0.1,
+        critic_max_centres: int = 200,
+        gradient: str = "vanilla",
+        bootstrap_truncated: bool = True,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        seed: int | None = None,
+        verbose: int = 0,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
+    ) -> None:
+        if env is not None:
+            env = maybe_make_env(env, verbose)
+            check_box_spaces(env.observation_space, env.action_space)
+        super().__init__(
+            policy,
+            env,
+            learning_rate=0.0,  # unused: the step size is `step_size`
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            support_multi_env=True,
+            seed=seed,
+            supported_action_spaces=(spaces.Box,),
+        )
+        _check_in("sigma_mode", sigma_mode, SIGMA_MODES)
+        _check_in("baseline", baseline, BASELINES)
+        _check_in("critic", critic, CRITIC_METHODS)
+        _check_in("gradient", gradient, GRADIENTS)
+        if not (0.0 < gamma <= 1.0):
+            raise ValueError(f"gamma must be in (0, 1], got {gamma}")
+        _check_int("n_episodes", n_episodes, 1)
+        _check_int("n_step_candidates", n_step_candidates, 1)
+        _check_int("line_search_episodes", line_search_episodes, 1)
+        _check_int("critic_max_centres", critic_max_centres, 1)
+        if not (0.0 <= min_ess_fraction <= 1.0):
+            raise ValueError(f"min_ess_fraction must be in [0, 1], got {min_ess_fraction}")
+        if not (0.0 < sigma_decay <= 1.0):
+            raise ValueError(f"sigma_decay must be in (0, 1], got {sigma_decay}")
+        if not (np.isfinite(sigma_min) and sigma_min > 0):
+            raise ValueError(f"sigma_min must be a positive fraction of the action half-range, got {sigma_min}")
+        if not (np.isfinite(sigma_lr) and sigma_lr >= 0):
+            raise ValueError(f"sigma_lr must be non-negative and finite, got {sigma_lr}")
+        if not (np.isfinite(critic_ridge) and critic_ridge > 0):
+            raise ValueError(f"critic_ridge must be positive and finite, got {critic_ridge}")
+        self.sigma_schedule = as_schedule(sigma_init, "sigma_init")
+        if sigma_mode != "schedule" and not isinstance(sigma_init, (int, float)):
+            raise ValueError(f"sigma_init must be a float unless sigma_mode='schedule', got {sigma_init!r}")
+        if not (self.sigma_schedule(1.0) > 0):
+            raise ValueError(f"sigma_init must be positive, got {self.sigma_schedule(1.0)}")
+        if isinstance(step_size, str) and step_size in STEP_SIZE_MODES:
+            self.step_size_schedule = None
+        else:
+            try:
+                self.step_size_schedule = as_schedule(step_size, "step_size")
+            except ValueError as exc:
+                raise ValueError(f"step_size must be one of {STEP_SIZE_MODES}, a float, a schedule or 'lin_X'; got {step_size!r}") from exc
+            if not self.step_size_schedule(1.0) >= 0:
+                raise ValueError(f"step_size must be non-negative, got {step_size!r}")
+
+        self.gamma = float(gamma)
+        self.n_episodes = int(n_episodes)
+        self.step_size = step_size
+        self.n_step_candidates = int(n_step_candidates)
+        self.line_search_episodes = int(line_search_episodes)
+        self.line_search_deterministic = bool(line_search_deterministic)
+        self.min_ess_fraction = float(min_ess_fraction)
+        self.sigma_init = sigma_init
+        self.sigma_mode = sigma_mode
+        self.sigma_decay = float(sigma_decay)
+        self.sigma_min = float(sigma_min)
+        self.sigma_lr = float(sigma_lr)
+        self.baseline = baseline
+        self.critic = critic
+        self.critic_ridge = float(critic_ridge)
+        self.critic_max_centres = int(critic_max_centres)
+        self.gradient = gradient
+        self.bootstrap_truncated = bool(bootstrap_truncated)
+
+        self._rng: np.random.Generator | None = None
+        self._value_centres: np.ndarray | None = None
+        self._value_weights: np.ndarray | None = None
+        self._value_mean = 0.0
+        self._n_iterations = 0
+        self._line_search_timesteps = 0
+        if _init_setup_model:
+            self._setup_model()
+
+    # ================================================================= setup and persistence
+    def _setup_model(self) -> None:
+        if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, BaseGaussianPolicy)):
+            raise ValueError(
+                f"{type(self).__name__} needs a policy derived from BaseGaussianPolicy, got {self.policy_class!r}; "
+                "was this model saved by another algorithm?"
+            )
+        if self._rng is None:  # a fresh model (load restores the saved generator instead)
+            self.set_random_seed(self.seed)
+        sigma0 = self.sigma_schedule(1.0) if self.sigma_mode == "schedule" else float(self.sigma_init)
+        self.policy = self.policy_class(
+            self.observation_space, self.action_space, sigma_init=sigma0, seed=self.seed, **self.policy_kwargs
+        )
+
+    def set_random_seed(self, seed: int | None = None) -> None:
+        """Seed SB3's generators, the env, and this algorithm's own numpy generator.
+
+        :param seed: the seed (None draws fresh entropy for the numpy generator)
+        """
+        super().set_random_seed(seed)
+        self._rng = np.random.default_rng(seed)
+
+    def set_parameters(
+        self,
+        load_path_or_dict: str | dict[str, Any],
+        exact_match: bool = True,
+        device: th.device | str = "auto",
+    ) -> None:
+        """Load the policy's arrays from a saved zip or a ``{"policy": state_dict}`` mapping.
+
+        Unlike SB3's default, a mismatch is reported as such, not as ``KeyError: 'policy.optimizer'``.
+
+        :param load_path_or_dict: a path or file-like of a saved model, or a parameter mapping
+        :param exact_match: require exactly the policy's keys
+        :param device: unused (the arrays live on the CPU as numpy)
+        """
+        if isinstance(load_path_or_dict, dict):
+            params = load_path_or_dict
+        else:
+            _, params, _ = load_from_zip_file(load_path_or_dict, device="cpu", load_data=False)
+        if params is None or set(params) != {"policy"}:
+            found = sorted(params) if params else []
+            raise ValueError(
+                f"{type(self).__name__} expects saved parameters ['policy'], the file holds {found}; "
+                "was it saved by another algorithm?"
+            )
+        self.policy.load_state_dict(params["policy"], strict=exact_match)
+
+    # ================================================================= policy representation hooks
+    def _prepare_policy(self, batch: EpisodeBatch) -> None:
+        """Resolve anything the representation takes from the first batch (e.g. a bandwidth)."""
+
+    @abstractmethod
+    def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
+        """The scalar kernel of the baseline V and the state factor of the compatible kernel."""
+
+    @abstractmethod
+    def _gradient_direction(self, batch: EpisodeBatch, coefficients: np.ndarray) -> Any:
+        """The policy-gradient direction Σ_t K(s_t, ·) coefficients_t in the representation's space.
+
+        :param batch: the iteration's episodes
+        :param coefficients: (N, m) per-step coefficients (Â_t Σ⁻¹(a_t − h(s_t)) / N for eq. 12)
+        """
+
+    @abstractmethod
+    def _direction_values(self, direction: Any, observations: np.ndarray) -> np.ndarray:
+        """(N, m) change of the policy mean per unit step along ``direction``."""
+
+    @abstractmethod
+    def _direction_norm(self, direction: Any) -> float:
+        """The norm of the direction in the representation's geometry (logged as ``train/grad_rkhs_norm``)."""
+
+    @abstractmethod
+    def _stepped_policy(self, direction: Any, step: float) -> BaseGaussianPolicy:
+        """A policy moved by ``step`` along ``direction`` (not sparsified), for rollout line search."""
+
+    @abstractmethod
+    def _apply_step(self, direction: Any, step: float, batch: EpisodeBatch) -> None:
+        """Move ``self.policy`` by ``step`` along ``direction`` and re-sparsify it in place."""
+
+    def _action_correlation(self) -> np.ndarray | None:
+        """The (m, m) matrix B of the compatible kernel's action factor (None: identity)."""
+        return None
+
+    def _log_representation(self) -> None:
+        """Record representation-specific ``train/*`` values."""
+
+    # ================================================================= rollouts
+    def _collect_episodes(
+        self,
+        callback: BaseCallback,
+        n_episodes: int,
+        act: Callable[[np.ndarray], np.ndarray],
+        learning: bool = True,
+    ) -> EpisodeBatch | None:
+        """Run the env until every sub-env has completed its share of whole episodes.
+
+        Each sub-env records its first ⌈n_episodes / n_envs⌉ episodes; steps it takes while waiting
+        for the others are real interactions (counted) but not recorded. Every step updates
+        ``num_timesteps`` and calls the callback, as SB3's ``collect_rollouts`` does.
+
+        :param callback: the learn() callback
+        :param n_episodes: episodes to collect
+        :param act: maps an (n_envs, d) float64 observation batch to unclipped (n_envs, m) actions
+        :param learning: whether these episodes feed ``rollout/*`` statistics (False for line search)
+        :return: the episodes, or None if the callback asked to stop
+        """
+        assert self.env is not None and self._last_obs is not None
+        env = self.env
+        n_envs = env.num_envs
+        quota = -(-n_episodes // n_envs)
+        if not np.all(self._last_episode_starts):
+            self._last_obs = env.reset()
+            self._last_episode_starts = np.ones(n_envs, dtype=bool)
+        done_count = np.zeros(n_envs, dtype=int)
+        t_in_episode = np.zeros(n_envs, dtype=int)
+        record_obs, record_act, record_rew, record_mask, record_ep, record_t = [], [], [], [], [], []
+        final_obs = np.zeros((n_envs, quota, self.observation_space.shape[0]))
+        terminated = np.zeros((n_envs, quota), dtype=bool)
+        low, high = self.action_space.low, self.action_space.high
+        while np.any(done_count < quota):
+            obs = np.asarray(self._last_obs, dtype=np.float64)
+            actions = act(obs)
+            clipped_actions = np.clip(actions, low, high)
+            new_obs, rewards, dones, infos = env.step(clipped_actions)
+            self.num_timesteps += n_envs
+            if not learning:
+                self._line_search_timesteps += n_envs
+            callback.update_locals(locals())
+            if not callback.on_step():
+                self._last_episode_starts = np.zeros(n_envs, dtype=bool)
+                return None
+            if not (np.all(np.isfinite(new_obs)) and np.all(np.isfinite(rewards))):
+                self._last_episode_starts = np.zeros(n_envs, dtype=bool)
+                raise ValueError(
+                    f"the environment returned a non-finite observation or reward at env step {self.num_timesteps} "
+                    f"(rewards={rewards}); training stopped and the policy was left as it was before this batch"
+                )
+            if learning:
+                self._update_info_buffer(infos, dones)
+            recording = done_count < quota
+            record_obs.append(obs)
+            record_act.append(actions)
+            record_rew.append(np.asarray(rewards, dtype=np.float64))
+            record_mask.append(recording)
+            record_ep.append(done_count.copy())
+            record_t.append(t_in_episode.copy())
+            t_in_episode += 1
+            for e in np.flatnonzero(dones):
+                if recording[e]:
+                    final_obs[e, done_count[e]] = infos[e]["terminal_observation"]
+                    terminated[e, done_count[e]] = not infos[e].get("TimeLimit.truncated", False)
+                done_count[e] += 1
+                t_in_episode[e] = 0
+            self._last_obs = new_obs
+            self._last_episode_starts = dones
+        # (T, n_envs, ...) -> env-major, time-minor order, so that each episode is contiguous
+        mask = np.stack(record_mask, axis=1)
+        episode = (np.arange(n_envs)[:, None] * quota + np.stack(record_ep, axis=1))[mask]
+        return EpisodeBatch(
+            observations=np.stack(record_obs, axis=1)[mask],
+            actions=np.stack(record_act, axis=1)[mask],
+            rewards=np.stack(record_rew, axis=1)[mask],
+            episode_ids=episode,
+            timesteps=np.stack(record_t, axis=1)[mask],
+            terminated=terminated.reshape(-1),
+            final_observations=final_obs.reshape(n_envs * quota, -1),
+        )
+
+    def collect_rollouts(self, callback: BaseCallback) -> EpisodeBatch | None:
+        """Collect the iteration's episodes with the current stochastic policy.
+
+        :param callback: the learn() callback
+        :return: the episodes, or None if the callback asked to stop
+        """
+        callback.on_rollout_start()
+        rng = self._rng
+        batch = self._collect_episodes(callback, self.n_episodes, lambda obs: self.policy.sample(obs, rng))
+        callback.on_rollout_end()
+        return batch
+
+    # ================================================================= one iteration
+    def _values(self, observations: np.ndarray) -> np.ndarray:
+        """The last fitted baseline V at ``observations`` (0 before the first fit)."""
+        if self._value_centres is None or self._value_centres.shape[0] == 0:
+            return np.full(observations.shape[0], self._value_mean)
+        return self._value_mean + self._state_gram(observations, self._value_centres) @ self._value_weights
+
+    def _select_step(
+        self, batch: EpisodeBatch, direction: Any, steps: np.ndarray, means: np.ndarray, deltas: np.ndarray,
+        callback: BaseCallback,
+    ) -> float | None:
+        """Pick the step among ``steps`` (ascending), or return None if the callback stopped training."""
+        if self.step_size == "importance":
+            current = self.policy.log_prob_from_mean(means, batch.actions)
+            candidate_means = means[None] + steps[:, None, None] * deltas[None]
+            log_ratios = self.policy.log_prob_from_mean(candidate_means, batch.actions) - current[None]
+            estimates, ess = importance_sampled_returns(batch, log_ratios, self.gamma)
+            best = select_importance_step(estimates, ess, self.min_ess_fraction * batch.n_episodes)
+            self.logger.record("train/ess", float(ess[best]))
+            return float(steps[best])
+        scores = np.empty(steps.size)
+        for k, step in enumerate(steps):
+            candidate = self._stepped_policy(direction, float(step))
+            act = candidate.mean if self.line_search_deterministic else (lambda obs: candidate.sample(obs, self._rng))
+            episodes = self._collect_episodes(callback, self.line_search_episodes, act, learning=False)
+            if episodes is None:
+                return None
+            scores[k] = float(np.mean(episodes.episode_returns(self.gamma)))
+        return float(steps[int(np.argmax(scores))])
+
+    def _update_sigma(self, whitened: np.ndarray, advantages: np.ndarray) -> None:
+        """Σ update of step 8: decay, schedule, or a gradient step on log σ."""
+        half = self.policy.action_half_range
+        floor = self.sigma_min * half
+        if self.sigma_mode == "decay":
+            sigma = self.policy.sigma * self.sigma_decay
+        elif self.sigma_mode == "schedule":
+            sigma = self.sigma_schedule(self._current_progress_remaining) * half
+        else:
+            sigma = np.exp(self.policy.log_sigma + self.sigma_lr * log_sigma_gradient(whitened, advantages))
+            sigma = np.minimum(sigma, 2.0 * half)
+        self.policy.sigma = np.maximum(sigma, floor)
+
+    def train(self, batch: EpisodeBatch, callback: BaseCallback) -> bool:
+        """One iteration of Algorithm 1 on a batch (steps 2–8).
+
+        :param batch: the episodes of this iteration
+        :param callback: the learn() callback (rollout line search steps the env)
+        :return: False if the callback stopped training during the line search
+        """
+        self._prepare_policy(batch)
+        policy = self.policy
+        obs, actions = batch.observations, batch.actions
+        means = policy.mean(obs)
+        whitened = (actions - means) / policy.sigma
+        bootstrap = self._values(batch.final_observations) if self.bootstrap_truncated else None
+        returns = discounted_returns(batch, self.gamma, bootstrap)
+        state_gram = self._state_gram(obs)
+        B = self._action_correlation()
+        fit = fit_critic(
+            state_gram,
+            compatible_gram(state_gram, whitened, B),
+            returns,
+            baseline=self.baseline,
+            method=self.critic,
+            ridge=self.critic_ridge,
+            max_atoms=self.critic_max_centres,
+            rng=self._rng,
+        )
+        self._store_value_function(obs, fit)
+        if self.gradient == "natural":
+            coefficients = fit.weights[:, None] * whitened
+        else:
+            coefficients = fit.advantages[:, None] * (whitened / policy.sigma) / batch.n_steps
+        direction = self._gradient_direction(batch, coefficients)
+        deltas = self._direction_values(direction, obs)
+        grad_norm = self._direction_norm(direction)
+        scale = float(np.max(np.abs(deltas) / policy.action_half_range)) if deltas.size else 0.0
+        step = 0.0
+        if scale > 0 and np.isfinite(scale):
+            if self.step_size_schedule is not None:
+                selected = self.step_size_schedule(self._current_progress_remaining) / scale
+            else:
+                steps = step_size_grid(self.n_step_candidates) / scale
+                selected = self._select_step(batch, direction, steps, means, deltas, callback)
+                if selected is None:
+                    return False
+            step = float(selected)
+            self._apply_step(direction, step, batch)
+        self._update_sigma(whitened, fit.advantages)
+        self._n_iterations += 1
+
+        self.logger.record("train/n_centres", self._n_centres())
+        self.logger.record("train/sigma", float(np.mean(self.policy.sigma / self.policy.action_half_range)))
+        self.logger.record("train/step_size", step * scale)
+        self.logger.record("train/grad_rkhs_norm", grad_norm)
+        self.logger.record("train/critic_r2", fit.r2)
+        self.logger.record("train/critic_atoms", fit.n_atoms)
+        self.logger.record("train/batch_return", float(np.mean(batch.episode_returns(1.0))))
+        self.logger.record("train/line_search_timesteps", self._line_search_timesteps)
+        self.logger.record("train/n_updates", self._n_iterations, exclude="tensorboard")
+        self._log_representation()
+        return True
+
+    def _store_value_function(self, observations: np.ndarray, fit: CriticFit) -> None:
+        """Keep the fitted baseline for bootstrapping the next iteration's truncated episodes."""
+        self._value_mean = fit.value_mean
+        keep = np.flatnonzero(fit.weights) if self.baseline == "kernel" else np.zeros(0, dtype=int)
+        self._value_centres = observations[keep].copy()
+        self._value_weights = fit.weights[keep].copy()
+
+    def _n_centres(self) -> int:
+        """Number of centres of the policy's mean."""
+        return int(getattr(self.policy, "n_centres", 0))
+
+    # ================================================================= learn
+    def learn(
+        self: SelfBaseKernelActorCritic,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        log_interval: int = 1,
+        tb_log_name: str = "RKHSActorCritic",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfBaseKernelActorCritic:
+        """Train for at least ``total_timesteps`` env steps (whole iterations; line-search steps count).
+
+        :param total_timesteps: env steps to train for
+        :param callback: callback(s) called at every env step
+        :param log_interval: iterations between two log dumps
+        :param tb_log_name: name of the TensorBoard run
+        :param reset_num_timesteps: whether to restart the step counter (False continues a run)
+        :param progress_bar: show SB3's progress bar (tqdm and rich)
+        :return: the trained model
+        """
+        iteration = 0
+        total_timesteps, callback = self._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        callback.on_training_start(locals(), globals())
+        while self.num_timesteps < total_timesteps:
+            batch = self.collect_rollouts(callback)
+            if batch is None:
+                break
+            iteration += 1
+            self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
+            continue_training = self.train(batch, callback)
+            if log_interval is not None and log_interval > 0 and iteration % log_interval == 0:
+                self.dump_logs(iteration)
+            if not continue_training:
+                break
+        callback.on_training_end()
+        return self
+
+    def dump_logs(self, iteration: int = 0) -> None:
+        """Write the log, as SB3's on-policy algorithms do.
+
+        :param iteration: the current iteration of this learn() call
+        """
+        assert self.ep_info_buffer is not None
+        time_elapsed = max((time.time_ns() - self.start_time) / 1e9, sys.float_info.epsilon)
+        fps = int((self.num_timesteps - self._num_timesteps_at_start) / time_elapsed)
+        if iteration > 0:
+            self.logger.record("time/iterations", iteration, exclude="tensorboard")
+        if len(self.ep_info_buffer) > 0:
+            self.logger.record("rollout/ep_rew_mean", safe_mean([info["r"] for info in self.ep_info_buffer]))
+            self.logger.record("rollout/ep_len_mean", safe_mean([info["l"] for info in self.ep_info_buffer]))
+        self.logger.record("time/fps", fps)
+        self.logger.record("time/time_elapsed", int(time_elapsed), exclude="tensorboard")
+        self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
+        self.logger.dump(step=self.num_timesteps)
+
+
+def _check_in(name: str, value: Any, allowed: tuple[str, ...]) -> None:
+    """Raise a ValueError unless ``value`` is one of ``allowed``."""
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+
+
+def _check_int(name: str, value: Any, minimum: int) -> None:
+    """Raise a ValueError unless ``value`` is an integer ≥ ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")

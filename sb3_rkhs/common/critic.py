@@ -1,0 +1,128 @@
+"""The compatible critic (paper §2.3) with an optional kernel state-value baseline.
+
+The advantage is modelled in the RKHS of the compatible kernel
+K_h((s,a),(s',a')) = (Σ⁻¹(a−h(s)))ᵀ K(s,s') Σ⁻¹(a'−h(s')), whose Gram matrix on a batch is
+κ(S,S) ∘ (U B Uᵀ) with U the rows Σ⁻¹(a_t − h(s_t)). Compatible features have zero mean under
+π, so the critic models the advantage, not Q (Sutton et al. 1999; Peters & Schaal 2008); the
+state-value baseline V is fitted jointly, by kernel ridge regression on the sum kernel
+K_V + K_h, or replaced by the batch mean.
+
+Choice (documented): the compatible kernel is built from the whitened noise Σ^{-1/2}(a − h(s)),
+which spans the same function class as Σ⁻¹(a − h(s)) but keeps the Gram matrix O(1) as σ decays,
+so the ridge has the same meaning at every iteration. Targets are standardised for the same reason.
+"""
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import LinAlgError, cho_factor, cho_solve
+
+from sb3_rkhs.matching_pursuit import matching_pursuit
+
+logger = logging.getLogger(__name__)
+
+BASELINES = ("kernel", "constant", "none")
+CRITIC_METHODS = ("ridge", "kmp")
+
+
+def compatible_gram(state_gram: np.ndarray, noise: np.ndarray, B: np.ndarray | None = None) -> np.ndarray:
+    """Gram matrix of the compatible kernel: ``state_gram ∘ (U B Uᵀ)``.
+
+    :param state_gram: (N, N) scalar kernel κ(S, S) (or the parametric features' Φ Φᵀ)
+    :param noise: (N, m) rows u_t (Σ⁻¹(a_t − h(s_t)), or its whitened form)
+    :param B: (m, m) PSD action-correlation matrix; identity when None
+    """
+    action_gram = noise @ noise.T if B is None else noise @ B @ noise.T
+    return state_gram * action_gram
+
+
+@dataclass
+class CriticFit:
+    """Result of a critic fit on one batch.
+
+    :param advantages: (N,) Â(z_t) at the batch points
+    :param values: (N,) baseline V(s_t) at the batch points
+    :param weights: (N,) dual weights β_t of the fit (zero where KMP did not select the point)
+    :param value_mean: constant part of V; with the kernel baseline V(s) = value_mean + Σ_j β_j κ(s_j, s)
+    :param r2: coefficient of determination of V + Â on the targets
+    :param n_atoms: number of points with a non-zero weight
+    """
+
+    advantages: np.ndarray
+    values: np.ndarray
+    weights: np.ndarray
+    value_mean: float
+    r2: float
+    n_atoms: int
+
+
+def _ridge_solve(gram: np.ndarray, targets: np.ndarray, ridge: float) -> np.ndarray:
+    """Solve (gram + ridge·I) β = targets by Cholesky, raising the jitter if the matrix is not PD."""
+    jitter = ridge
+    scale = max(float(np.mean(np.diag(gram))), 1.0)
+    for _ in range(8):
+        try:
+            factor = cho_factor(gram + jitter * np.eye(gram.shape[0]), lower=True, check_finite=False)
+            return cho_solve(factor, targets, check_finite=False)
+        except LinAlgError:
+            jitter = max(jitter * 10.0, 1e-8 * scale)
+            logger.info("critic Gram matrix not positive definite; retrying with jitter %.3g", jitter)
+    raise LinAlgError(f"critic Gram matrix stayed singular with jitter up to {jitter:.3g}")
+
+
+def fit_critic(
+    state_gram: np.ndarray,
+    compat_gram: np.ndarray,
+    targets: np.ndarray,
+    baseline: str = "kernel",
+    method: str = "ridge",
+    ridge: float = 0.1,
+    max_atoms: int = 200,
+    rng: np.random.Generator | None = None,
+    max_candidates: int = 1000,
+) -> CriticFit:
+    """Fit G ≈ V(s) + Â(s, a) on a batch.
+
+    :param state_gram: (N, N) κ(S, S), the baseline's kernel (ignored unless ``baseline="kernel"``)
+    :param compat_gram: (N, N) compatible Gram matrix (see :func:`compatible_gram`)
+    :param targets: (N,) returns-to-go G_t
+    :param baseline: ``"kernel"`` (joint fit on K_V + K_h), ``"constant"`` (batch mean) or ``"none"``
+    :param method: ``"ridge"`` (kernel ridge regression) or ``"kmp"`` (kernel matching pursuit)
+    :param ridge: ridge on the standardised targets (the noise variance in units of their variance)
+    :param max_atoms: KMP budget of points
+    :param rng: random generator for the KMP candidate subsample
+    :param max_candidates: KMP candidates are subsampled to at most this many points
+    """
+    targets = np.asarray(targets, dtype=float)
+    mean = float(targets.mean()) if baseline != "none" else 0.0
+    scale = float(targets.std())
+    scale = scale if scale > 1e-12 else 1.0
+    y = (targets - mean) / scale
+    gram = compat_gram + state_gram if baseline == "kernel" else compat_gram
+    n = targets.shape[0]
+    weights = np.zeros(n)
+    if not np.any(y):
+        n_atoms = 0
+    elif method == "ridge":
+        weights = _ridge_solve(gram, y, ridge)
+        n_atoms = n
+    else:
+        rng = np.random.default_rng(0) if rng is None else rng
+        candidates = np.arange(n) if n <= max_candidates else np.sort(rng.choice(n, max_candidates, replace=False))
+        result = matching_pursuit(gram[:, candidates], y[:, None], max_atoms=min(max_atoms, candidates.size), ridge=ridge)
+        weights[candidates[result.indices]] = result.coefs[:, 0]
+        n_atoms = int(result.indices.size)
+    advantages = compat_gram @ weights
+    values_std = state_gram @ weights if baseline == "kernel" else np.zeros(n)
+    residual = y - advantages - values_std
+    total = float(np.sum((y - y.mean()) ** 2))
+    r2 = 1.0 - float(residual @ residual) / total if total > 0 else 0.0
+    return CriticFit(
+        advantages=scale * advantages,
+        values=mean + scale * values_std,
+        weights=scale * weights,
+        value_mean=mean,
+        r2=r2,
+        n_atoms=n_atoms,
+    )

@@ -1,0 +1,193 @@
+"""The Gaussian policy shared by the kernel controllers: π(a|s) = N(a; c + h(s), diag(σ²)).
+
+It is a plain object, not a torch module. Subclasses say how the mean function h is represented
+(an RKHS expansion, a fixed-centre parametric model, ...); this class owns the action box, the
+exploration noise σ, observation validation, ``predict`` and the SB3 state-dict protocol.
+
+Choice (documented): the mean is offset by the centre c of the action box, so h = 0 acts in the
+middle of the box on any Box action space; on symmetric boxes c = 0 and h is the mean itself.
+"""
+
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+
+LOG_2PI = float(np.log(2.0 * np.pi))
+
+
+def check_box_spaces(observation_space: spaces.Space, action_space: spaces.Space) -> None:
+    """Raise a ValueError unless both spaces are flat Boxes and the action box is bounded.
+
+    :param observation_space: the observation space
+    :param action_space: the action space
+    """
+    if not isinstance(action_space, spaces.Box):
+        raise ValueError(
+            f"kernel actor-critic policies need a Box action space, got {action_space}; "
+            "Discrete, MultiDiscrete, MultiBinary and Dict action spaces are not supported"
+        )
+    if len(action_space.shape) != 1:
+        raise ValueError(f"the action Box must be 1-D, got shape {action_space.shape}")
+    if not np.all(np.isfinite(action_space.low)) or not np.all(np.isfinite(action_space.high)):
+        raise ValueError(f"the action Box must have finite bounds, got low={action_space.low}, high={action_space.high}")
+    if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
+        raise ValueError(
+            f"kernel actor-critic policies need a 1-D Box observation space, got {observation_space}; "
+            "flatten Dict or image observations first (gymnasium.wrappers.FlattenObservation)"
+        )
+
+
+class BaseGaussianPolicy(ABC):
+    """Gaussian policy with a state-dependent mean and a diagonal covariance.
+
+    :param observation_space: Box observation space
+    :param action_space: bounded Box action space
+    :param sigma_init: initial σ as a fraction of each action dimension's half-range
+    :param seed: seed of the generator used by ``predict(deterministic=False)``
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Box,
+        action_space: spaces.Box,
+        sigma_init: float = 0.5,
+        seed: int | None = None,
+    ) -> None:
+        check_box_spaces(observation_space, action_space)
+        if not (np.isfinite(sigma_init) and sigma_init > 0):
+            raise ValueError(f"sigma_init must be a positive fraction of the action half-range, got {sigma_init}")
+        self.observation_space = observation_space
+        self.action_space = action_space
+        self.obs_dim = int(observation_space.shape[0])
+        self.action_dim = int(action_space.shape[0])
+        self.action_low = action_space.low.astype(np.float64)
+        self.action_high = action_space.high.astype(np.float64)
+        self.action_centre = 0.5 * (self.action_low + self.action_high)
+        self.action_half_range = 0.5 * (self.action_high - self.action_low)
+        self.log_sigma = np.log(sigma_init * self.action_half_range)
+        self.rng = np.random.default_rng(seed)
+
+    # ----------------------------------------------------------------- mean function
+    @abstractmethod
+    def mean_offset(self, observations: np.ndarray) -> np.ndarray:
+        """h(S): the learnt part of the mean on a validated (N, d) float64 batch, as (N, m)."""
+
+    def mean(self, observations: np.ndarray) -> np.ndarray:
+        """The action mean c + h(s) on an (N, d) batch."""
+        return self.action_centre + self.mean_offset(observations)
+
+    # ----------------------------------------------------------------- noise
+    @property
+    def sigma(self) -> np.ndarray:
+        """(m,) standard deviations of the exploration noise, in action units."""
+        return np.exp(self.log_sigma)
+
+    @sigma.setter
+    def sigma(self, value: np.ndarray) -> None:
+        value = np.broadcast_to(np.asarray(value, dtype=np.float64), (self.action_dim,))
+        if not np.all(np.isfinite(value)) or np.any(value <= 0):
+            raise ValueError(f"sigma must be positive and finite, got {value}")
+        self.log_sigma = np.log(value).copy()
+
+    def whitened_noise(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """(a − mean(s)) / σ on a batch, as (N, m)."""
+        return (actions - self.mean(observations)) / self.sigma
+
+    def log_prob(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log π(a|s) for each row of a batch, as (N,). Finite for any σ > 0."""
+        return self.log_prob_from_mean(self.mean(observations), actions)
+
+    def log_prob_from_mean(self, means: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log N(a; mean, diag σ²) row-wise, for means given as (..., N, m)."""
+        z = (actions - means) / self.sigma
+        return -0.5 * np.sum(z * z, axis=-1) - float(np.sum(self.log_sigma)) - 0.5 * self.action_dim * LOG_2PI
+
+    def sample(self, observations: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """Unclipped actions a ~ π(·|s) for an (N, d) batch."""
+        means = self.mean(observations)
+        return means + self.sigma * rng.standard_normal(means.shape)
+
+    # ----------------------------------------------------------------- SB3 interface
+    def check_observation(self, observation: Any) -> tuple[np.ndarray, bool]:
+        """Validate an observation or a batch of them.
+
+        :param observation: one observation of the space's shape, or a batch (n, *shape)
+        :return: an (N, d) float64 array, and whether the input was a batch
+        """
+        try:
+            obs = np.asarray(observation, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"observation could not be converted to float64 ({exc}); expected an array of shape {self.observation_space.shape}") from exc
+        shape = self.observation_space.shape
+        if obs.shape == shape:
+            batch, obs = False, obs[None, :]
+        elif obs.ndim == 2 and obs.shape[1:] == shape:
+            batch = True
+        else:
+            raise ValueError(f"observation has shape {obs.shape}, expected {shape} or (n_envs, {shape[0]})")
+        if not np.all(np.isfinite(obs)):
+            raise ValueError(f"observation contains NaN or inf: {observation}")
+        return obs, batch
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: tuple[np.ndarray, ...] | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
+        """Act like an SB3 policy: the mean (deterministic) or a sample, clipped to the action bounds.
+
+        :param observation: one observation or a batch
+        :param state: unused (no recurrent state), returned as is
+        :param episode_start: unused
+        :param deterministic: return the mean instead of a sample
+        :return: the actions (shape (m,) or (n, m)) and ``state``
+        """
+        obs, batch = self.check_observation(observation)
+        actions = self.mean(obs) if deterministic else self.sample(obs, self.rng)
+        actions = np.clip(actions, self.action_low, self.action_high).astype(self.action_space.dtype)
+        return (actions if batch else actions[0]), state
+
+    def set_training_mode(self, mode: bool) -> None:
+        """No-op, for API parity with SB3 policies (there are no layers whose mode changes)."""
+
+    # ----------------------------------------------------------------- state dict
+    def _arrays(self) -> dict[str, np.ndarray]:
+        """The policy's learnt arrays by name (subclasses extend)."""
+        return {"log_sigma": self.log_sigma}
+
+    def _set_arrays(self, arrays: dict[str, np.ndarray]) -> None:
+        """Replace the learnt arrays after validation (subclasses extend)."""
+        log_sigma = arrays["log_sigma"]
+        if log_sigma.shape != (self.action_dim,) or not np.all(np.isfinite(log_sigma)):
+            raise ValueError(f"log_sigma must be finite with shape ({self.action_dim},), got {log_sigma.shape}")
+        self.log_sigma = log_sigma
+
+    def state_dict(self) -> dict[str, th.Tensor]:
+        """The learnt arrays as torch tensors, so SB3's ``weights_only`` load accepts them."""
+        return {name: th.from_numpy(np.array(arr, dtype=np.float64, copy=True)) for name, arr in self._arrays().items()}
+
+    def load_state_dict(self, state_dict: dict[str, Any], strict: bool = True) -> None:
+        """Replace the learnt arrays (their sizes may differ from the current ones).
+
+        :param state_dict: mapping from array name to tensor (or array)
+        :param strict: require exactly the expected keys
+        """
+        expected = set(self._arrays())
+        given = set(state_dict)
+        if strict and given != expected:
+            raise ValueError(
+                f"policy state dict does not match {type(self).__name__}: "
+                f"missing keys {sorted(expected - given)}, unexpected keys {sorted(given - expected)}"
+            )
+        arrays = {}
+        for name in expected & given:
+            value = state_dict[name]
+            value = value.detach().cpu().numpy() if isinstance(value, th.Tensor) else value
+            arrays[name] = np.array(value, dtype=np.float64, copy=True)
+        current = self._arrays()
+        self._set_arrays({name: arrays.get(name, current[name]) for name in expected})

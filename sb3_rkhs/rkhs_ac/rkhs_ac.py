@@ -1,0 +1,171 @@
+"""RKHSActorCritic: the paper's compatible RKHS actor-critic ("RKHS2") as a Stable-Baselines3 algorithm."""
+
+from typing import Any, ClassVar
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
+
+from sb3_rkhs.common.base import BaseKernelActorCritic, _check_int
+from sb3_rkhs.common.rollout import EpisodeBatch
+from sb3_rkhs.expansion import KernelExpansion
+from sb3_rkhs.matching_pursuit import fit_expansion
+from sb3_rkhs.rkhs_ac.policies import RKHSPolicy
+
+
+class RKHSActorCritic(BaseKernelActorCritic):
+    """Compatible RKHS actor-critic (Lever & Stafford, AISTATS 2015, Algorithm 1).
+
+    The policy is N(c + h(s), diag σ²) with h in the vector-valued RKHS of K(s, s') = κ(s, s') B.
+    Each iteration estimates the functional gradient (paper eq. 12) with a compatible kernel
+    critic, sparsifies it by vector-valued kernel matching pursuit, takes a step chosen on the
+    line-search grid, and sparsifies the policy back to ``max_centres`` centres.
+
+    KMP tolerances are relative: matching pursuit stops once the best remaining atom would lower
+    the squared approximation error by less than ``tolerance`` times the target's squared norm on
+    the fitting points (0 keeps adding atoms up to the budget).
+
+    :param policy: ``"RKHSPolicy"`` or the class; its representation (``kernel``, ``bandwidth``,
+        ``bandwidth_scale``, ``B``) goes in ``policy_kwargs``
+    :param env: the environment (Box observations and a bounded Box action space)
+    :param max_centres: centre budget of the policy's mean
+    :param tolerance: relative KMP tolerance δ of the policy sparsification
+    :param grad_max_centres: centre budget of the sparsified gradient (None: half of ``max_centres``,
+        the paper found sparsifying the gradient harder than the policy works best)
+    :param grad_tolerance: relative KMP tolerance of the gradient sparsification
+    :param kmp_max_points: fitting points of each KMP call are subsampled to at most this many
+    :param kmp_max_candidates: candidate centres of each KMP call are subsampled to at most this many
+    :param kwargs: the actor-critic loop's hyperparameters, see :class:`BaseKernelActorCritic`
+    """
+
+    policy_aliases: ClassVar[dict[str, type]] = {"RKHSPolicy": RKHSPolicy}
+    policy: RKHSPolicy
+
+    def __init__(
+        self,
+        policy: str | type[RKHSPolicy],
+        env: GymEnv | str | None,
+        max_centres: int = 100,
+        tolerance: float = 1e-4,
+        grad_max_centres: int | None = None,
+        grad_tolerance: float = 1e-3,
+        kmp_max_points: int = 2000,
+        kmp_max_candidates: int = 1000,
+        gamma: float = 0.99,
+        n_episodes: int = 10,
+        step_size: str | float | Schedule = "importance",
+        n_step_candidates: int = 50,
+        line_search_episodes: int = 1,
+        line_search_deterministic: bool = True,
+        min_ess_fraction: float = 0.3,
+        sigma_init: float | str | Schedule = 0.5,
+        sigma_mode: str = "decay",
+        sigma_decay: float = 0.93,
+        sigma_min: float = 0.02,
+        sigma_lr: float = 0.1,
+        baseline: str = "kernel",
+        critic: str = "ridge",
+        critic_ridge: float = 0.1,
+        critic_max_centres: int = 200,
+        gradient: str = "vanilla",
+        bootstrap_truncated: bool = True,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        seed: int | None = None,
+        verbose: int = 0,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
+    ) -> None:
+        _check_int("max_centres", max_centres, 1)
+        if grad_max_centres is None:
+            grad_max_centres = max(1, max_centres // 2)
+        _check_int("grad_max_centres", grad_max_centres, 1)
+        _check_int("kmp_max_points", kmp_max_points, 1)
+        _check_int("kmp_max_candidates", kmp_max_candidates, 1)
+        for name, value in (("tolerance", tolerance), ("grad_tolerance", grad_tolerance)):
+            if not (np.isfinite(value) and 0.0 <= value < 1.0):
+                raise ValueError(f"{name} is a relative KMP tolerance and must be in [0, 1), got {value}")
+        self.max_centres = int(max_centres)
+        self.tolerance = float(tolerance)
+        self.grad_max_centres = int(grad_max_centres)
+        self.grad_tolerance = float(grad_tolerance)
+        self.kmp_max_points = int(kmp_max_points)
+        self.kmp_max_candidates = int(kmp_max_candidates)
+        super().__init__(
+            policy,
+            env,
+            gamma=gamma,
+            n_episodes=n_episodes,
+            step_size=step_size,
+            n_step_candidates=n_step_candidates,
+            line_search_episodes=line_search_episodes,
+            line_search_deterministic=line_search_deterministic,
+            min_ess_fraction=min_ess_fraction,
+            sigma_init=sigma_init,
+            sigma_mode=sigma_mode,
+            sigma_decay=sigma_decay,
+            sigma_min=sigma_min,
+            sigma_lr=sigma_lr,
+            baseline=baseline,
+            critic=critic,
+            critic_ridge=critic_ridge,
+            critic_max_centres=critic_max_centres,
+            gradient=gradient,
+            bootstrap_truncated=bootstrap_truncated,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            seed=seed,
+            verbose=verbose,
+            device=device,
+            _init_setup_model=_init_setup_model,
+        )
+
+    # ----------------------------------------------------------------- representation hooks
+    def _prepare_policy(self, batch: EpisodeBatch) -> None:
+        self.policy.initialize(batch.observations)
+
+    def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
+        return self.policy.state_gram(observations, other)
+
+    def _action_correlation(self) -> np.ndarray | None:
+        return self.policy.kernel.B
+
+    def _sparsify(self, points: np.ndarray, values: np.ndarray, candidates: np.ndarray, budget: int, tolerance: float) -> KernelExpansion:
+        """KMP fit of the function with ``values`` at ``points``, with centres among ``candidates``."""
+        return fit_expansion(
+            self.policy.kernel,
+            points,
+            values,
+            candidates=candidates,
+            max_centres=budget,
+            tol=tolerance * float(np.sum(values**2)),
+            max_points=self.kmp_max_points,
+            max_candidates=self.kmp_max_candidates,
+            rng=self._rng,
+        )
+
+    def _gradient_direction(self, batch: EpisodeBatch, coefficients: np.ndarray) -> KernelExpansion:
+        """Eq. 12 as an expansion on the visited states, sparsified to ``grad_max_centres`` by KMP."""
+        obs = batch.observations
+        gradient = KernelExpansion(self.policy.kernel, obs, coefficients)
+        return self._sparsify(obs, gradient(obs), obs, self.grad_max_centres, self.grad_tolerance)
+
+    def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
+        return direction(observations)
+
+    def _direction_norm(self, direction: KernelExpansion) -> float:
+        return direction.norm()
+
+    def _stepped_policy(self, direction: KernelExpansion, step: float) -> RKHSPolicy:
+        return self.policy.with_mean(self.policy.expansion + step * direction)
+
+    def _apply_step(self, direction: KernelExpansion, step: float, batch: EpisodeBatch) -> None:
+        """h ← h + η ĝ, then KMP back to ``max_centres`` on the old centres, the new ones and the batch's states."""
+        updated = self.policy.expansion + step * direction
+        points = np.concatenate([updated.centres, batch.observations])
+        self.policy.expansion = self._sparsify(points, updated(points), updated.centres, self.max_centres, self.tolerance)
+
+    def _log_representation(self) -> None:
+        self.logger.record("train/h_rkhs_norm", self.policy.expansion.norm())
