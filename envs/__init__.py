@@ -15,6 +15,15 @@ ENV_SPECS = {
     "rkhs/Quadcopter-v0": ("envs.quadcopter:QuadcopterEnv", 50),
 }
 
+#: Optimal expected returns from s0 (undiscounted, and discounted with γ = 0.99), by finite-horizon
+#: value iteration on a fine grid: ``python benchmarks/optimum_dp.py --env all`` recomputes them.
+#: The quadcopter has no known optimum.
+REFERENCE_OPTIMA = {
+    "rkhs/Toy-v0": {"undiscounted": 16.96, "discounted": 15.25},
+    "rkhs/MountainCar-v0": {"undiscounted": 21.0, "discounted": 9.4},
+    "rkhs/PendulumSwingup-v0": {"undiscounted": 370.0, "discounted": 72.0},
+}
+
 
 def register_envs() -> None:
     """Register every ``rkhs/*`` id with Gymnasium (idempotent)."""
@@ -25,4 +34,4 @@ def register_envs() -> None:
 
 register_envs()
 
-__all__ = ["ENV_SPECS", "register_envs"]
+__all__ = ["ENV_SPECS", "REFERENCE_OPTIMA", "register_envs"]

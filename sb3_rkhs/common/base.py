@@ -443,7 +443,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         if self.gradient == "natural":
             coefficients = fit.weights[:, None] * whitened
         else:
-            coefficients = fit.advantages[:, None] * (whitened / policy.sigma) / batch.n_steps
+            coefficients = fit.advantages[:, None] * policy.score(obs, actions) / batch.n_steps
         direction = self._gradient_direction(batch, coefficients)
         deltas = self._direction_values(direction, obs)
         grad_norm = self._direction_norm(direction)

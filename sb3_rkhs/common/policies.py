@@ -92,9 +92,9 @@ class BaseGaussianPolicy(ABC):
             raise ValueError(f"sigma must be positive and finite, got {value}")
         self.log_sigma = np.log(value).copy()
 
-    def whitened_noise(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """(a − mean(s)) / σ on a batch, as (N, m)."""
-        return (actions - self.mean(observations)) / self.sigma
+    def score(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """Σ⁻¹(a − mean(s)) on a batch, as (N, m): the gradient of log π(a|s) with respect to the mean."""
+        return (actions - self.mean(observations)) / self.sigma**2
 
     def log_prob(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """log π(a|s) for each row of a batch, as (N,). Finite for any σ > 0."""

@@ -126,8 +126,7 @@ class RKHSPolicy(BaseGaussianPolicy):
         :param actions: (N, m) actions
         """
         assert self.kernel is not None, "the kernel bandwidth is resolved from the first batch; call initialize()"
-        coefs = (actions - self.mean(observations)) / self.sigma**2
-        return KernelExpansion(self.kernel, observations, coefs)
+        return KernelExpansion(self.kernel, observations, self.score(observations, actions))
 
     def with_mean(self, expansion: KernelExpansion) -> "RKHSPolicy":
         """A copy of this policy whose mean function is ``expansion`` (σ and kernel shared by value)."""
