@@ -30,12 +30,17 @@ def main() -> None:
     parser.add_argument("--eval-every", type=int, default=200, help="env steps between evaluations")
     parser.add_argument("--eval-episodes", type=int, default=20)
     parser.add_argument("--target", type=float, default=0.95, help="fraction of the optimum")
+    parser.add_argument(
+        "--optimum", type=float, default=16.96,
+        help="the optimum the target is a fraction of: SPEC's 16.96 by default, stricter than the DP's 16.90",
+    )
     args = parser.parse_args()
 
-    optimum = REFERENCE_OPTIMA[ENV]["undiscounted"]
+    optimum = args.optimum
     threshold = args.target * optimum
+    dp = REFERENCE_OPTIMA[ENV]
     print(f"{ENV}: RKHSActorCritic defaults, {args.seeds} seeds, {args.timesteps} env steps each")
-    print(f"optimum {optimum} (undiscounted), {REFERENCE_OPTIMA[ENV]['discounted']} (discounted); target {threshold:.2f}\n")
+    print(f"optimum {optimum} (DP: {dp['undiscounted']} undiscounted, {dp['discounted']} discounted); target {threshold:.2f}\n")
     print(f"{'seed':>4} {'steps to ' + format(args.target, '.0%'):>13} {'final undisc.':>14} {'final disc.':>12} {'% opt':>7} {'seconds':>8}")
     rows = []
     for seed in range(args.seeds):

@@ -19,9 +19,9 @@ ENV_SPECS = {
 #: value iteration on a fine grid: ``python benchmarks/optimum_dp.py --env all`` recomputes them.
 #: The quadcopter has no known optimum.
 REFERENCE_OPTIMA = {
-    "rkhs/Toy-v0": {"undiscounted": 16.96, "discounted": 15.25},
-    "rkhs/MountainCar-v0": {"undiscounted": 21.0, "discounted": 9.4},
-    "rkhs/PendulumSwingup-v0": {"undiscounted": 370.0, "discounted": 72.0},
+    "rkhs/Toy-v0": {"undiscounted": 16.90, "discounted": 15.19},
+    "rkhs/MountainCar-v0": {"undiscounted": 20.71, "discounted": 9.08},
+    "rkhs/PendulumSwingup-v0": {"undiscounted": 368.8, "discounted": 71.7},
 }
 
 

@@ -283,26 +283,32 @@ class BaseKernelActorCritic(BaseAlgorithm):
         n_episodes: int,
         act: Callable[[np.ndarray], np.ndarray],
         learning: bool = True,
+        seed: int | None = None,
     ) -> EpisodeBatch | None:
         """Run the env until every sub-env has completed its share of whole episodes.
 
-        Each sub-env records its first ⌈n_episodes / n_envs⌉ episodes; steps it takes while waiting
-        for the others are real interactions (counted) but not recorded. Every step updates
-        ``num_timesteps`` and calls the callback, as SB3's ``collect_rollouts`` does.
+        Every call starts from ``env.reset()`` with the env seeded from this algorithm's generator,
+        so the episodes (env noise included) are a function of the saved generator state: resuming
+        from a saved model reproduces an uninterrupted run. Each sub-env records its first
+        ⌈n_episodes / n_envs⌉ episodes; steps it takes while waiting for the others are real
+        interactions (counted) but not recorded. Every step updates ``num_timesteps`` and calls the
+        callback, as SB3's ``collect_rollouts`` does.
 
         :param callback: the learn() callback
         :param n_episodes: episodes to collect
         :param act: maps an (n_envs, d) float64 observation batch to unclipped (n_envs, m) actions
         :param learning: whether these episodes feed ``rollout/*`` statistics (False for line search)
+        :param seed: env seed for this call (None draws one from the algorithm's generator); the
+            rollout line search gives every candidate the same seed (common random numbers)
         :return: the episodes, or None if the callback asked to stop
         """
-        assert self.env is not None and self._last_obs is not None
+        assert self.env is not None
         env = self.env
         n_envs = env.num_envs
         quota = -(-n_episodes // n_envs)
-        if not np.all(self._last_episode_starts):
-            self._last_obs = env.reset()
-            self._last_episode_starts = np.ones(n_envs, dtype=bool)
+        env.seed(int(self._rng.integers(2**31 - 1)) if seed is None else seed)
+        self._last_obs = env.reset()
+        self._last_episode_starts = np.ones(n_envs, dtype=bool)
         done_count = np.zeros(n_envs, dtype=int)
         t_in_episode = np.zeros(n_envs, dtype=int)
         record_obs, record_act, record_rew, record_mask, record_ep, record_t = [], [], [], [], [], []
@@ -391,10 +397,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
             self.logger.record("train/ess", float(ess[best]))
             return float(steps[best])
         scores = np.empty(steps.size)
+        seed = int(self._rng.integers(2**31 - 1))
         for k, step in enumerate(steps):
             candidate = self._stepped_policy(direction, float(step))
             act = candidate.mean if self.line_search_deterministic else (lambda obs: candidate.sample(obs, self._rng))
-            episodes = self._collect_episodes(callback, self.line_search_episodes, act, learning=False)
+            episodes = self._collect_episodes(callback, self.line_search_episodes, act, learning=False, seed=seed)
             if episodes is None:
                 return None
             scores[k] = float(np.mean(episodes.episode_returns(self.gamma)))

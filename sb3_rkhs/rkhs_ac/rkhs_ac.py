@@ -140,7 +140,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
             values,
             candidates=candidates,
             max_centres=budget,
-            tol=tolerance * float(np.sum(values**2)),
+            rel_tol=tolerance,
             max_points=self.kmp_max_points,
             max_candidates=self.kmp_max_candidates,
             rng=self._rng,

@@ -1,0 +1,339 @@
+"""Scalar kernels on states and the separable operator-valued kernel K(s, s') = κ(s, s') B.
+
+Every scalar kernel here is stationary and works on inputs scaled per dimension by a bandwidth
+vector b: a kernel is a profile φ applied to a distance between x / b and y / b,
+
+- ``rbf`` (alias ``gaussian``): exp(−½ Σ_k ((x_k − y_k) / b_k)²),
+- ``laplacian``: exp(−Σ_k |x_k − y_k| / b_k),
+- ``matern32``: (1 + √3 r) exp(−√3 r) with r = ‖(x − y) / b‖₂.
+
+Distances come from :func:`scipy.spatial.distance.cdist` (or ``pdist`` when Y is omitted, which
+makes the Gram matrix exactly symmetric with an exact unit diagonal).
+"""
+
+from collections.abc import Callable
+
+import numpy as np
+from scipy.spatial.distance import cdist, pdist, squareform
+
+_SQRT3 = float(np.sqrt(3.0))
+
+
+def _check_array(X: np.ndarray, name: str = "X") -> np.ndarray:
+    """Return X as a finite float64 array of shape (n_samples, n_features).
+
+    :param X: array-like of shape (n_samples, n_features)
+    :param name: name used in error messages
+    """
+    X = np.asarray(X, dtype=np.float64)
+    if X.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D array of shape (n_samples, n_features), got shape {X.shape}")
+    if not np.all(np.isfinite(X)):
+        raise ValueError(f"{name} must contain only finite values")
+    return X
+
+
+def _check_pair(X: np.ndarray, Y: np.ndarray | None) -> tuple[np.ndarray, np.ndarray | None]:
+    """Validate X and Y (Y may be None) and check that their feature counts agree.
+
+    :param X: array of shape (n_x, d)
+    :param Y: array of shape (n_y, d), or None
+    """
+    X = _check_array(X, "X")
+    if Y is None:
+        return X, None
+    Y = _check_array(Y, "Y")
+    if X.shape[1] != Y.shape[1]:
+        raise ValueError(f"X has {X.shape[1]} features but Y has {Y.shape[1]}; they must match")
+    return X, Y
+
+
+def validate_bandwidth(bandwidth: float | np.ndarray, n_features: int) -> np.ndarray:
+    """Return the bandwidth as a positive, finite float64 array of shape (n_features,).
+
+    :param bandwidth: a positive float (shared by every dimension) or an array of shape (n_features,)
+    :param n_features: number of input dimensions d
+    """
+    if isinstance(n_features, bool) or not isinstance(n_features, (int, np.integer)) or n_features < 1:
+        raise ValueError(f"n_features must be a positive integer, got {n_features!r}")
+    try:
+        b = np.asarray(bandwidth, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"bandwidth must be a positive float or an array of shape ({n_features},), got {bandwidth!r}"
+        ) from None
+    if b.ndim == 0:
+        b = np.full(n_features, float(b))
+    elif b.shape != (n_features,):
+        raise ValueError(f"bandwidth has shape {b.shape}, expected a scalar or shape ({n_features},)")
+    if not np.all(np.isfinite(b) & (b > 0)):
+        raise ValueError(f"bandwidth must be positive and finite, got {bandwidth!r}")
+    return b
+
+
+def _scaled_distances(X: np.ndarray, Y: np.ndarray | None, bandwidth: float | np.ndarray, metric: str) -> np.ndarray:
+    """Pairwise ``metric`` distances between the rows of X / b and Y / b (Y = X when None).
+
+    :param X: array of shape (n_x, d)
+    :param Y: array of shape (n_y, d), or None for Y = X
+    :param bandwidth: positive float or array of shape (d,)
+    :param metric: a :func:`scipy.spatial.distance.cdist` metric name
+    """
+    X, Y = _check_pair(X, Y)
+    b = validate_bandwidth(bandwidth, X.shape[1])
+    if Y is None:
+        return squareform(pdist(X / b, metric))
+    return cdist(X / b, Y / b, metric)
+
+
+def _rbf_profile(sq_dist: np.ndarray) -> np.ndarray:
+    """exp(−½ r²) from squared scaled distances."""
+    return np.exp(-0.5 * sq_dist)
+
+
+def _laplacian_profile(l1_dist: np.ndarray) -> np.ndarray:
+    """exp(−r) from cityblock scaled distances."""
+    return np.exp(-l1_dist)
+
+
+def _matern32_profile(dist: np.ndarray) -> np.ndarray:
+    """(1 + √3 r) exp(−√3 r) from Euclidean scaled distances.
+
+    Evaluated as exp(log1p(√3 r) − √3 r): log1p(s) ≤ s holds after rounding, so values never
+    exceed 1.
+    """
+    s = _SQRT3 * dist
+    return np.exp(np.log1p(s) - s)
+
+
+# name -> (distance metric on the scaled inputs, profile applied to that distance)
+_KERNEL_FORMS: dict[str, tuple[str, Callable[[np.ndarray], np.ndarray]]] = {
+    "rbf": ("sqeuclidean", _rbf_profile),
+    "gaussian": ("sqeuclidean", _rbf_profile),
+    "laplacian": ("cityblock", _laplacian_profile),
+    "matern32": ("euclidean", _matern32_profile),
+}
+
+
+def rbf_kernel(X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
+    """Gaussian (RBF) kernel exp(−½ Σ_k ((x_k − y_k) / b_k)²).
+
+    :param X: array of shape (n_x, d)
+    :param Y: array of shape (n_y, d); None means Y = X
+    :param bandwidth: positive float or per-dimension array of shape (d,)
+    :return: Gram matrix of shape (n_x, n_y)
+    """
+    return _rbf_profile(_scaled_distances(X, Y, bandwidth, "sqeuclidean"))
+
+
+def laplacian_kernel(X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
+    """Laplacian kernel exp(−Σ_k |x_k − y_k| / b_k) (cityblock distance on scaled inputs).
+
+    :param X: array of shape (n_x, d)
+    :param Y: array of shape (n_y, d); None means Y = X
+    :param bandwidth: positive float or per-dimension array of shape (d,)
+    :return: Gram matrix of shape (n_x, n_y)
+    """
+    return _laplacian_profile(_scaled_distances(X, Y, bandwidth, "cityblock"))
+
+
+def matern32_kernel(X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
+    """Matérn ν = 3/2 kernel (1 + √3 r) exp(−√3 r) with r = ‖(x − y) / b‖₂.
+
+    :param X: array of shape (n_x, d)
+    :param Y: array of shape (n_y, d); None means Y = X
+    :param bandwidth: positive float or per-dimension array of shape (d,)
+    :return: Gram matrix of shape (n_x, n_y)
+    """
+    return _matern32_profile(_scaled_distances(X, Y, bandwidth, "euclidean"))
+
+
+KERNELS: dict[str, Callable[..., np.ndarray]] = {
+    "rbf": rbf_kernel,
+    "gaussian": rbf_kernel,
+    "laplacian": laplacian_kernel,
+    "matern32": matern32_kernel,
+}
+
+
+def median_bandwidth(X: np.ndarray, max_points: int = 1000) -> np.ndarray:
+    """Per-dimension median heuristic for the bandwidth.
+
+    For each dimension k the bandwidth is the median of |x_ik − x_jk| over all pairs i < j.
+    Above ``max_points`` rows, the heuristic uses ``max_points`` evenly spaced rows (deterministic).
+    A dimension whose median is 0 (constant or mostly constant data) falls back to the standard
+    deviation of that dimension over all rows, and to 1.0 if that is 0 as well. With a single row
+    there are no pairs and every dimension gets the fallback.
+
+    :param X: states of shape (n_samples, d)
+    :param max_points: the largest number of rows used for the pairwise medians
+    :return: bandwidth array of shape (d,)
+    """
+    X = _check_array(X, "X")
+    if X.shape[0] > max_points:
+        sample = X[np.linspace(0, X.shape[0] - 1, max_points).round().astype(np.intp)]
+    else:
+        sample = X
+    if sample.shape[0] >= 2:
+        medians = np.array([np.median(pdist(sample[:, [k]], "cityblock")) for k in range(X.shape[1])])
+    else:
+        medians = np.zeros(X.shape[1])
+    fallback = np.std(X, axis=0)
+    fallback[fallback <= 0] = 1.0
+    return np.where(medians > 0, medians, fallback)
+
+
+class ScalarKernel:
+    """A named stationary scalar kernel κ with a fixed bandwidth.
+
+    A scalar ``bandwidth`` is isotropic: it is stored as a shape-(1,) array and applies to inputs of
+    any dimension (``n_features`` is None). An array bandwidth of shape (d,) fixes the input
+    dimension: inputs with another number of features raise ValueError.
+
+    :param name: one of :data:`KERNELS` (``"rbf"``, ``"gaussian"``, ``"laplacian"``, ``"matern32"``)
+    :param bandwidth: a positive float or a per-dimension array of shape (d,)
+    """
+
+    def __init__(self, name: str = "rbf", bandwidth: float | np.ndarray = 1.0) -> None:
+        if name not in KERNELS:
+            raise ValueError(f"unknown kernel {name!r}; expected one of {sorted(KERNELS)}")
+        self.name = name
+        shape = np.shape(bandwidth)
+        if len(shape) > 1 or shape == (0,):
+            raise ValueError(f"bandwidth must be a scalar or a non-empty array of shape (d,), got shape {shape}")
+        self.isotropic = len(shape) == 0
+        self.bandwidth = validate_bandwidth(bandwidth, 1 if self.isotropic else shape[0])
+
+    @property
+    def n_features(self) -> int | None:
+        """The input dimension fixed by a per-dimension bandwidth, or None when isotropic."""
+        return None if self.isotropic else self.bandwidth.shape[0]
+
+    def bandwidth_for(self, n_features: int) -> np.ndarray:
+        """The bandwidth as an array of shape (n_features,).
+
+        :param n_features: input dimension d
+        """
+        return validate_bandwidth(self._bandwidth_arg, n_features)
+
+    @property
+    def _bandwidth_arg(self) -> float | np.ndarray:
+        return float(self.bandwidth[0]) if self.isotropic else self.bandwidth
+
+    def __call__(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
+        """Gram matrix κ(X, Y) of shape (n_x, n_y); Y = X when None.
+
+        :param X: array of shape (n_x, d)
+        :param Y: array of shape (n_y, d), or None
+        """
+        return KERNELS[self.name](X, Y, self._bandwidth_arg)
+
+    def paired(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        """Row-wise values κ(x_i, y_i) of shape (n,).
+
+        :param X: array of shape (n, d)
+        :param Y: array of shape (n, d)
+        """
+        X, Y = _check_pair(X, Y)
+        if X.shape[0] != Y.shape[0]:
+            raise ValueError(f"X has {X.shape[0]} rows but Y has {Y.shape[0]}; paired evaluation needs equal counts")
+        metric, profile = _KERNEL_FORMS[self.name]
+        diff = (X - Y) / self.bandwidth_for(X.shape[1])
+        if metric == "sqeuclidean":
+            dist = np.einsum("ij,ij->i", diff, diff)
+        elif metric == "cityblock":
+            dist = np.sum(np.abs(diff), axis=1)
+        else:
+            dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        return profile(dist)
+
+    def diag(self, X: np.ndarray) -> np.ndarray:
+        """Diagonal κ(x_i, x_i) of the Gram matrix, shape (n,), without forming the matrix.
+
+        :param X: array of shape (n, d)
+        """
+        return self.paired(X, X)
+
+    def equivalent(self, other: object) -> bool:
+        """Whether ``other`` is a ScalarKernel computing the same function.
+
+        :param other: object to compare with
+        """
+        return (
+            isinstance(other, ScalarKernel)
+            and _KERNEL_FORMS[self.name] == _KERNEL_FORMS[other.name]
+            and self.isotropic == other.isotropic
+            and np.array_equal(self.bandwidth, other.bandwidth)
+        )
+
+    def __repr__(self) -> str:
+        bandwidth = self._bandwidth_arg if self.isotropic else self.bandwidth.tolist()
+        return f"ScalarKernel(name={self.name!r}, bandwidth={bandwidth!r})"
+
+
+class SeparableKernel:
+    """Separable operator-valued kernel K(s, s') = κ(s, s') B.
+
+    B is a symmetric positive semi-definite (m, m) matrix encoding correlations between the m action
+    dimensions. It is symmetrised exactly on construction, and its Moore–Penrose pseudo-inverse is
+    computed once (``B_pinv``), used to recover coefficients α = γ B⁺ from fitted γ = α B.
+
+    :param scalar: the scalar kernel κ on states
+    :param B: (m, m) PSD matrix; the identity of size ``action_dim`` when None
+    :param action_dim: m; required when B is None, checked against B otherwise
+    """
+
+    def __init__(self, scalar: ScalarKernel, B: np.ndarray | None = None, action_dim: int | None = None) -> None:
+        if not isinstance(scalar, ScalarKernel):
+            raise TypeError(f"scalar must be a ScalarKernel, got {type(scalar).__name__}")
+        if action_dim is not None and (
+            isinstance(action_dim, bool) or not isinstance(action_dim, (int, np.integer)) or action_dim < 1
+        ):
+            raise ValueError(f"action_dim must be a positive integer, got {action_dim!r}")
+        if B is None:
+            if action_dim is None:
+                raise ValueError("SeparableKernel needs B or action_dim (B then defaults to the identity)")
+            B = np.eye(action_dim)
+        B = np.array(B, dtype=np.float64)
+        if B.ndim != 2 or B.shape[0] != B.shape[1] or B.shape[0] == 0:
+            raise ValueError(f"B must be a square (m, m) matrix with m >= 1, got shape {B.shape}")
+        if action_dim is not None and B.shape[0] != action_dim:
+            raise ValueError(
+                f"B has shape {B.shape} but action_dim is {action_dim}; expected ({action_dim}, {action_dim})"
+            )
+        if not np.all(np.isfinite(B)):
+            raise ValueError("B must contain only finite values")
+        scale = max(1.0, float(np.max(np.abs(B))))
+        asymmetry = float(np.max(np.abs(B - B.T)))
+        if asymmetry > 1e-8 * scale:
+            raise ValueError(f"B must be symmetric; max |B - B.T| is {asymmetry:.3g}")
+        B = 0.5 * (B + B.T)
+        eigenvalues = np.linalg.eigvalsh(B)
+        if eigenvalues[0] < -1e-10 * max(1.0, float(eigenvalues[-1]), float(-eigenvalues[0])):
+            raise ValueError(f"B must be positive semi-definite; its smallest eigenvalue is {eigenvalues[0]:.3g}")
+        self.scalar = scalar
+        self.B = B
+        self.B_pinv = np.linalg.pinv(B, hermitian=True)
+        self.action_dim = B.shape[0]
+
+    def __call__(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
+        """Scalar Gram matrix κ(X, Y) of shape (n_x, n_y); the B factor is applied by the expansion.
+
+        :param X: array of shape (n_x, d)
+        :param Y: array of shape (n_y, d), or None for Y = X
+        """
+        return self.scalar(X, Y)
+
+    def equivalent(self, other: object) -> bool:
+        """Whether ``other`` is the same kernel or one with an equivalent κ and an equal B.
+
+        :param other: object to compare with
+        """
+        return self is other or (
+            isinstance(other, SeparableKernel)
+            and self.scalar.equivalent(other.scalar)
+            and np.array_equal(self.B, other.B)
+        )
+
+    def __repr__(self) -> str:
+        return f"SeparableKernel(scalar={self.scalar!r}, B={self.B.tolist()!r})"

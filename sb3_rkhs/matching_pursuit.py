@@ -1,0 +1,342 @@
+"""Vector-valued kernel matching pursuit with back-fitting (Vincent & Bengio 2002; paper §2.2).
+
+Given targets Y (N×m) at N points and the scalar kernel columns g_j = κ(X, c_j) of M candidate
+centres, the greedy loop scores every unselected candidate by the drop in Σ‖residual‖² that the
+single atom would give, score_j = ‖Rᵀ g_j‖² / ‖g_j‖², adds the best one, and back-fits every
+selected coefficient by ridge least squares, (G_Sᵀ G_S + ridge·I) γ = G_Sᵀ Y. The normal equations
+are solved through a Cholesky factor grown by one row per atom (one triangular solve), so a
+selection costs O(N·M·m).
+
+Numerically dependent candidates: when the new Cholesky pivot² is at most
+``dependence_tol · (‖g_j‖² + ridge)`` (the candidate lies, to that relative precision, in the span of
+the selected columns, e.g. a duplicate), the candidate is excluded for good (its span test can only
+get worse as the selection grows), recorded in ``MatchingPursuitResult.dependent`` and the next best
+candidate is tried. The ridge is never raised, so ``jitter`` is the ridge that was asked for.
+Columns whose squared norm is at most machine epsilon times the largest one are never selected.
+
+For a separable operator-valued kernel K = κ B, :func:`fit_expansion` fits γ = α B against the
+h-values directly and recovers α = γ B⁺.
+"""
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import solve_triangular
+
+from sb3_rkhs.expansion import KernelExpansion, unique_rows
+from sb3_rkhs.kernels import SeparableKernel
+
+logger = logging.getLogger(__name__)
+
+@dataclass
+class MatchingPursuitResult:
+    """Outcome of :func:`matching_pursuit`.
+
+    :param indices: selected candidate columns, in selection order, shape (k,)
+    :param coefs: back-fitted coefficients of the selected columns, shape (k, m)
+    :param residual_norms: Σ‖R‖² (squared Frobenius norm) before any atom and after each one, shape (k+1,);
+        non-increasing up to rounding while the ridge is negligible (a large ridge trades residual
+        for smaller coefficients, so the residual alone may then rise slightly)
+    :param stopped: ``"tolerance"`` (best score ≤ tol), ``"budget"`` (max_atoms reached) or
+        ``"exhausted"`` (no usable candidate left)
+    :param jitter: the ridge added to the normal equations
+    :param dependent: candidates excluded as numerically dependent on the selection, in the order found
+    """
+
+    indices: np.ndarray
+    coefs: np.ndarray
+    residual_norms: np.ndarray
+    stopped: str
+    jitter: float
+    dependent: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+
+
+def _check_matrix(A: np.ndarray, name: str, shape: str) -> np.ndarray:
+    A = np.asarray(A, dtype=np.float64)
+    if A.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D array of shape {shape}, got shape {A.shape}")
+    if not np.all(np.isfinite(A)):
+        raise ValueError(f"{name} must contain only finite values")
+    return A
+
+
+def _check_positive_int(value: object, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
+def _check_nonnegative(value: object, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}") from None
+    if not (np.isfinite(number) and number >= 0):
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+    return number
+
+
+class _IncrementalLeastSquares:
+    """Ridge least squares on a growing set of columns via an incrementally extended Cholesky factor.
+
+    Keeps the selected columns G_S (and their candidate ``indices``), L with
+    L Lᵀ = G_Sᵀ G_S + ridge·I and Z = L⁻¹ G_Sᵀ Y, so that γ = L⁻ᵀ Z.
+    """
+
+    def __init__(self, Y: np.ndarray, capacity: int, ridge: float, dependence_tol: float) -> None:
+        self.Y = Y
+        self.ridge = ridge
+        self.dependence_tol = dependence_tol
+        self.size = 0
+        self.indices: list[int] = []
+        self.L = np.zeros((capacity, capacity))
+        self.Z = np.zeros((capacity, Y.shape[1]))
+        self.columns = np.zeros((Y.shape[0], capacity), order="F")
+
+    def append(self, g: np.ndarray, g_sq: float, index: int) -> bool:
+        """Add column g (‖g‖² = g_sq, candidate ``index``) unless numerically dependent; return whether added."""
+        k = self.size
+        diag = g_sq + self.ridge
+        if k:
+            w = solve_triangular(self.L[:k, :k], self.columns[:, :k].T @ g, lower=True, check_finite=False)
+        else:
+            w = np.zeros(0)
+        pivot_sq = diag - float(w @ w)
+        if not pivot_sq > self.dependence_tol * diag:
+            return False
+        pivot = np.sqrt(pivot_sq)
+        self.L[k, :k] = w
+        self.L[k, k] = pivot
+        self.Z[k] = (g @ self.Y - w @ self.Z[:k]) / pivot
+        self.columns[:, k] = g
+        self.indices.append(index)
+        self.size = k + 1
+        return True
+
+    def coefs(self) -> np.ndarray:
+        """Back-fitted coefficients γ of shape (size, m)."""
+        k = self.size
+        return solve_triangular(self.L[:k, :k], self.Z[:k], lower=True, trans="T", check_finite=False)
+
+    def fitted(self, coefs: np.ndarray) -> np.ndarray:
+        """G_S γ of shape (N, m)."""
+        return self.columns[:, : self.size] @ coefs
+
+
+def _add_best(
+    fit: _IncrementalLeastSquares,
+    G: np.ndarray,
+    col_sq: np.ndarray,
+    scores: np.ndarray,
+    tol: float,
+    available: np.ndarray,
+    dependent: list[int],
+) -> str | None:
+    """Append the best-scoring independent candidate to ``fit``; return a stop reason if there is none.
+
+    Candidates found dependent are marked unavailable and recorded in ``dependent``.
+    """
+    while True:
+        j = int(np.argmax(scores))
+        if scores[j] == -np.inf:
+            return "exhausted"
+        if scores[j] <= tol:
+            return "tolerance"
+        available[j] = False
+        if fit.append(G[:, j], float(col_sq[j]), j):
+            return None
+        dependent.append(j)
+        scores[j] = -np.inf
+
+
+def matching_pursuit(
+    G: np.ndarray,
+    Y: np.ndarray,
+    max_atoms: int,
+    tol: float = 0.0,
+    ridge: float = 1e-10,
+    dependence_tol: float = 1e-10,
+) -> MatchingPursuitResult:
+    """Vector-valued kernel matching pursuit with back-fitting on a precomputed kernel matrix.
+
+    :param G: (N, M) kernel values between N evaluation points and M candidate centres
+    :param Y: (N, m) targets
+    :param max_atoms: budget of selected columns (≥ 1)
+    :param tol: stop when the best score (drop in Σ‖R‖²) is at most tol
+    :param ridge: ridge added to the normal equations of the back-fit
+    :param dependence_tol: relative Cholesky pivot threshold below which a candidate counts as dependent
+    """
+    G = _check_matrix(G, "G", "(N, M)")
+    Y = _check_matrix(Y, "Y", "(N, m)")
+    if G.shape[0] != Y.shape[0]:
+        raise ValueError(f"G has {G.shape[0]} rows (points) but Y has {Y.shape[0]}; they must match")
+    max_atoms = _check_positive_int(max_atoms, "max_atoms")
+    tol = _check_nonnegative(tol, "tol")
+    ridge = _check_nonnegative(ridge, "ridge")
+    dependence_tol = _check_nonnegative(dependence_tol, "dependence_tol")
+
+    n_candidates = G.shape[1]
+    col_sq = np.einsum("ij,ij->j", G, G)
+    usable = col_sq > max(np.finfo(np.float64).eps * col_sq.max(initial=0.0), np.finfo(np.float64).tiny)
+    safe_col_sq = np.where(usable, col_sq, 1.0)
+    available = usable.copy()
+    fit = _IncrementalLeastSquares(Y, min(max_atoms, n_candidates), ridge, dependence_tol)
+    dependent: list[int] = []
+    coefs = np.zeros((0, Y.shape[1]))
+    residual = Y.copy()
+    residual_norms = [float(np.sum(residual * residual))]
+    while True:
+        if fit.size == max_atoms:
+            stopped = "budget"
+            break
+        if residual_norms[-1] <= tol:
+            stopped = "tolerance"  # every score is at most Σ‖R‖²
+            break
+        if not available.any():
+            stopped = "exhausted"
+            break
+        projections = np.ascontiguousarray(residual.T) @ G
+        scores = np.where(available, np.einsum("ij,ij->j", projections, projections) / safe_col_sq, -np.inf)
+        stopped = _add_best(fit, G, col_sq, scores, tol, available, dependent)
+        if stopped is not None:
+            break
+        coefs = fit.coefs()
+        residual = Y - fit.fitted(coefs)
+        residual_norms.append(float(np.sum(residual * residual)))
+    if dependent:
+        logger.debug("matching pursuit excluded %d numerically dependent candidates", len(dependent))
+    return MatchingPursuitResult(
+        indices=np.asarray(fit.indices, dtype=np.intp),
+        coefs=coefs,
+        residual_norms=np.asarray(residual_norms),
+        stopped=stopped,
+        jitter=ridge,
+        dependent=np.asarray(dependent, dtype=np.intp),
+    )
+
+
+def _subsample(n: int, limit: int | None, rng: np.random.Generator) -> np.ndarray:
+    """Sorted indices of ``limit`` of n rows drawn without replacement (all rows when n ≤ limit)."""
+    if limit is None or n <= limit:
+        return np.arange(n)
+    return np.sort(rng.choice(n, size=limit, replace=False))
+
+
+def fit_expansion(
+    kernel: SeparableKernel,
+    X: np.ndarray,
+    Y: np.ndarray,
+    candidates: np.ndarray | None = None,
+    max_centres: int = 100,
+    tol: float = 0.0,
+    ridge: float = 1e-10,
+    max_points: int | None = 4000,
+    max_candidates: int | None = 1000,
+    rng: np.random.Generator | None = None,
+    rel_tol: float = 0.0,
+) -> KernelExpansion:
+    """Sparse expansion h ≈ Y at X with centres chosen among ``candidates`` by matching pursuit.
+
+    Y holds values of h (they already include the B factor). Matching pursuit fits γ = α B against
+    Y with the scalar Gram columns κ(X, c_j), and α = γ B⁺. With a singular B, the fitted h is the
+    projection of the fit onto the range of B (exact when the rows of Y lie in it).
+
+    X is subsampled to ``max_points`` rows; the candidates (X after that subsample when None) are
+    deduplicated and then subsampled to ``max_candidates`` rows, both without replacement using
+    ``rng`` (default ``np.random.default_rng(0)``), so the result is deterministic given rng.
+
+    :param kernel: the separable kernel K = κ B
+    :param X: (N, d) evaluation points
+    :param Y: (N, m) values of h at X
+    :param candidates: (M, d) candidate centres; X when None
+    :param max_centres: budget of centres (≥ 1)
+    :param tol: matching pursuit tolerance on the drop in Σ‖residual‖² over the evaluation points
+    :param ridge: ridge of the back-fit
+    :param max_points: subsample X above this many rows (None: never)
+    :param max_candidates: subsample the candidates above this many rows (None: never)
+    :param rng: random generator for the subsamples
+    :param rel_tol: tolerance relative to Σ‖Y‖² on the (subsampled) evaluation points; the larger
+        of ``tol`` and ``rel_tol·Σ‖Y‖²`` applies
+    """
+    if not isinstance(kernel, SeparableKernel):
+        raise TypeError(f"kernel must be a SeparableKernel, got {type(kernel).__name__}")
+    X = _check_matrix(X, "X", "(N, d)")
+    Y = _check_matrix(Y, "Y", "(N, m)")
+    if X.shape[0] != Y.shape[0]:
+        raise ValueError(f"X has {X.shape[0]} rows but Y has {Y.shape[0]}; they must match")
+    if Y.shape[1] != kernel.action_dim:
+        raise ValueError(f"Y has {Y.shape[1]} columns, expected action_dim={kernel.action_dim}")
+    max_centres = _check_positive_int(max_centres, "max_centres")
+    for limit, name in ((max_points, "max_points"), (max_candidates, "max_candidates")):
+        if limit is not None:
+            _check_positive_int(limit, name)
+    rng = np.random.default_rng(0) if rng is None else rng
+
+    keep = _subsample(X.shape[0], max_points, rng)
+    X, Y = X[keep], Y[keep]
+    if candidates is None:
+        candidates = X
+    else:
+        candidates = _check_matrix(candidates, "candidates", "(M, d)")
+        if candidates.shape[1] != X.shape[1]:
+            raise ValueError(f"candidates have {candidates.shape[1]} features but X has {X.shape[1]}")
+    candidates = candidates[unique_rows(candidates)[0]]
+    candidates = candidates[_subsample(candidates.shape[0], max_candidates, rng)]
+    if X.shape[0] == 0 or candidates.shape[0] == 0:
+        return KernelExpansion.zeros(kernel, X.shape[1])
+    tol = max(_check_nonnegative(tol, "tol"), _check_nonnegative(rel_tol, "rel_tol") * float(np.sum(Y * Y)))
+    result = matching_pursuit(kernel(X, candidates), Y, max_centres, tol=tol, ridge=ridge)
+    return KernelExpansion(kernel, candidates[result.indices], result.coefs @ kernel.B_pinv)
+
+
+def sparsify(
+    f: KernelExpansion,
+    max_centres: int,
+    tol: float = 0.0,
+    points: np.ndarray | None = None,
+    ridge: float = 1e-10,
+    max_points: int | None = 4000,
+    max_candidates: int | None = 1000,
+    rng: np.random.Generator | None = None,
+) -> KernelExpansion:
+    """Re-approximate f by an expansion with at most ``max_centres`` centres.
+
+    f is first compressed (duplicate centres merged, exactly). If that already fits the budget and
+    tol == 0 it is returned as is. Otherwise :func:`fit_expansion` fits f's values at its centres,
+    stacked with ``points`` when given (e.g. recently visited states, so that f is also matched
+    where the policy acts), with candidates drawn from those same evaluation points.
+
+    :param f: the expansion to sparsify
+    :param max_centres: budget of centres (≥ 1)
+    :param tol: matching pursuit tolerance on the drop in Σ‖residual‖²
+    :param points: (P, d) extra evaluation points and candidates
+    :param ridge: ridge of the back-fit
+    :param max_points: subsample the evaluation points above this many rows (None: never)
+    :param max_candidates: subsample the candidates above this many rows (None: never)
+    :param rng: random generator for the subsamples (default ``np.random.default_rng(0)``)
+    """
+    if not isinstance(f, KernelExpansion):
+        raise TypeError(f"f must be a KernelExpansion, got {type(f).__name__}")
+    max_centres = _check_positive_int(max_centres, "max_centres")
+    tol = _check_nonnegative(tol, "tol")
+    compressed = f.compress()
+    if compressed.n_centres <= max_centres and tol == 0:
+        return compressed
+    evaluation = compressed.centres
+    if points is not None:
+        points = _check_matrix(points, "points", f"(P, {f.n_features})")
+        if points.shape[1] != f.n_features:
+            raise ValueError(f"points have {points.shape[1]} features but f has {f.n_features}")
+        evaluation = np.vstack([evaluation, points])
+    return fit_expansion(
+        f.kernel,
+        evaluation,
+        compressed(evaluation),
+        max_centres=max_centres,
+        tol=tol,
+        ridge=ridge,
+        max_points=max_points,
+        max_candidates=max_candidates,
+        rng=rng,
+    )
