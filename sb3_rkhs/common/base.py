@@ -24,7 +24,7 @@ from stable_baselines3.common.utils import safe_mean
 
 from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CriticFit, compatible_gram, fit_critic
 from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
-from sb3_rkhs.common.policies import BaseGaussianPolicy, check_box_spaces
+from sb3_rkhs.common.policies import BaseKernelPolicy, check_box_spaces
 from sb3_rkhs.common.rollout import EpisodeBatch, discounted_returns
 from sb3_rkhs.common.schedules import SIGMA_MODES, as_schedule, log_sigma_gradient
 
@@ -78,11 +78,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
     """
 
     policy_aliases: ClassVar[dict[str, type]] = {}
-    policy: BaseGaussianPolicy
+    policy: BaseKernelPolicy
 
     def __init__(
         self,
-        policy: str | type[BaseGaussianPolicy],
+        policy: str | type[BaseKernelPolicy],
         env: GymEnv | str | None,
         gamma: float = 0.99,
         n_episodes: int = 10,
@@ -126,16 +126,16 @@ class BaseKernelActorCritic(BaseAlgorithm):
             seed=seed,
             supported_action_spaces=(spaces.Box,),
         )
-        _check_in("sigma_mode", sigma_mode, SIGMA_MODES)
-        _check_in("baseline", baseline, BASELINES)
-        _check_in("critic", critic, CRITIC_METHODS)
-        _check_in("gradient", gradient, GRADIENTS)
+        check_in("sigma_mode", sigma_mode, SIGMA_MODES)
+        check_in("baseline", baseline, BASELINES)
+        check_in("critic", critic, CRITIC_METHODS)
+        check_in("gradient", gradient, GRADIENTS)
         if not (0.0 < gamma <= 1.0):
             raise ValueError(f"gamma must be in (0, 1], got {gamma}")
-        _check_int("n_episodes", n_episodes, 1)
-        _check_int("n_step_candidates", n_step_candidates, 1)
-        _check_int("line_search_episodes", line_search_episodes, 1)
-        _check_int("critic_max_centres", critic_max_centres, 1)
+        check_int("n_episodes", n_episodes, 1)
+        check_int("n_step_candidates", n_step_candidates, 1)
+        check_int("line_search_episodes", line_search_episodes, 1)
+        check_int("critic_max_centres", critic_max_centres, 1)
         if not (0.0 <= min_ess_fraction <= 1.0):
             raise ValueError(f"min_ess_fraction must be in [0, 1], got {min_ess_fraction}")
         if not (0.0 < sigma_decay <= 1.0):
@@ -191,9 +191,9 @@ class BaseKernelActorCritic(BaseAlgorithm):
 
     # ================================================================= setup and persistence
     def _setup_model(self) -> None:
-        if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, BaseGaussianPolicy)):
+        if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, BaseKernelPolicy)):
             raise ValueError(
-                f"{type(self).__name__} needs a policy derived from BaseGaussianPolicy, got {self.policy_class!r}; "
+                f"{type(self).__name__} needs a policy derived from BaseKernelPolicy, got {self.policy_class!r}; "
                 "was this model saved by another algorithm?"
             )
         if self._rng is None:  # a fresh model (load restores the saved generator instead)
@@ -238,19 +238,23 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.policy.load_state_dict(params["policy"], strict=exact_match)
 
     # ================================================================= policy representation hooks
+    # Every controller implements the abstract hooks; the defaults below serve the Gaussian
+    # policies N(c + h(s), diag σ²), whose mean moves linearly along a direction.
     def _prepare_policy(self, batch: EpisodeBatch) -> None:
         """Resolve anything the representation takes from the first batch (e.g. a bandwidth)."""
 
     @abstractmethod
     def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
-        """The scalar kernel of the baseline V and the state factor of the compatible kernel."""
+        """The scalar state kernel κ(X, Y) of the baseline V."""
 
     @abstractmethod
-    def _gradient_direction(self, batch: EpisodeBatch, coefficients: np.ndarray) -> Any:
-        """The policy-gradient direction Σ_t K(s_t, ·) coefficients_t in the representation's space.
+    def _gradient_direction(self, batch: EpisodeBatch, weights: np.ndarray) -> Any:
+        """The policy-gradient direction in the representation's space.
 
         :param batch: the iteration's episodes
-        :param coefficients: (N, m) per-step coefficients (Â_t Σ⁻¹(a_t − h(s_t)) / N for eq. 12)
+        :param weights: (N,) per-step weights: Â(z_t)/N for the vanilla gradient (paper eq. 12,
+            Σ_t weights_t ∇ log π(a_t|s_t)), or the critic's dual weights β_t for the natural gradient
+            (Σ_t weights_t φ(z_t), with φ the compatible features of the critic)
         """
 
     @abstractmethod
@@ -262,19 +266,69 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """The norm of the direction in the representation's geometry (logged as ``train/grad_rkhs_norm``)."""
 
     @abstractmethod
-    def _stepped_policy(self, direction: Any, step: float) -> BaseGaussianPolicy:
+    def _stepped_policy(self, direction: Any, step: float) -> BaseKernelPolicy:
         """A policy moved by ``step`` along ``direction`` (not sparsified), for rollout line search."""
 
     @abstractmethod
     def _apply_step(self, direction: Any, step: float, batch: EpisodeBatch) -> None:
         """Move ``self.policy`` by ``step`` along ``direction`` and re-sparsify it in place."""
 
+    def _log_representation(self) -> None:
+        """Record representation-specific ``train/*`` values."""
+
     def _action_correlation(self) -> np.ndarray | None:
         """The (m, m) matrix B of the compatible kernel's action factor (None: identity)."""
         return None
 
-    def _log_representation(self) -> None:
-        """Record representation-specific ``train/*`` values."""
+    def _compatible_state_gram(self, observations: np.ndarray) -> np.ndarray:
+        """The state factor of the compatible kernel (κ(S, S) in the RKHS; Φ Φᵀ for a parametric mean)."""
+        return self._state_gram(observations)
+
+    def _compatible_gram(self, batch: EpisodeBatch) -> np.ndarray:
+        """Gram matrix of the critic's compatible kernel on the batch (Gaussian policies).
+
+        Built from the standardised noise (a − mean)/σ, see :mod:`sb3_rkhs.common.critic`.
+        """
+        noise = self.policy.standardized_noise(batch.observations, batch.actions)
+        return compatible_gram(self._compatible_state_gram(batch.observations), noise, self._action_correlation())
+
+    def _gaussian_coefficients(self, batch: EpisodeBatch, weights: np.ndarray) -> np.ndarray:
+        """(N, m) coefficients of K(s_t, ·): weights_t Σ⁻¹(a_t − h(s_t)), or weights_t (a_t − h(s_t))/σ
+        (the critic's compatible features) for the natural gradient."""
+        obs, actions = batch.observations, batch.actions
+        if self.gradient == "natural":
+            return weights[:, None] * self.policy.standardized_noise(obs, actions)
+        return weights[:, None] * self.policy.score(obs, actions)
+
+    def _step_scale(self, direction: Any, batch: EpisodeBatch) -> float:
+        """Largest change of the mean over the batch's states per unit step, in action half-ranges."""
+        deltas = self._direction_values(direction, batch.observations)
+        return float(np.max(np.abs(deltas) / self.policy.action_half_range)) if deltas.size else 0.0
+
+    def _candidate_log_ratios(self, batch: EpisodeBatch, direction: Any, steps: np.ndarray) -> np.ndarray:
+        """(K, N) log π_k(a_t|s_t) − log π(a_t|s_t) for the policies moved by each step (Gaussian: the mean
+        moves linearly, so all candidates come from one evaluation of the direction)."""
+        policy = self.policy
+        means = policy.mean(batch.observations)
+        deltas = self._direction_values(direction, batch.observations)
+        current = policy.log_prob_from_mean(means, batch.actions)
+        candidates = policy.log_prob_from_mean(means[None] + steps[:, None, None] * deltas[None], batch.actions)
+        return candidates - current[None]
+
+    def _update_exploration(self, batch: EpisodeBatch, fit: CriticFit) -> None:
+        """Σ update of step 8: decay, schedule, or a gradient step on log σ (Gaussian policies)."""
+        policy = self.policy
+        half = policy.action_half_range
+        if self.sigma_mode == "decay":
+            sigma = policy.sigma * self.sigma_decay
+        elif self.sigma_mode == "schedule":
+            sigma = self.sigma_schedule(self._current_progress_remaining) * half
+        else:
+            noise = policy.standardized_noise(batch.observations, batch.actions)
+            sigma = np.exp(policy.log_sigma + self.sigma_lr * log_sigma_gradient(noise, fit.advantages))
+            sigma = np.minimum(sigma, 2.0 * half)
+        policy.sigma = np.maximum(sigma, self.sigma_min * half)
+        self.logger.record("train/sigma", float(np.mean(policy.sigma / half)))
 
     # ================================================================= rollouts
     def _collect_episodes(
@@ -383,16 +437,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
             return np.full(observations.shape[0], self._value_mean)
         return self._value_mean + self._state_gram(observations, self._value_centres) @ self._value_weights
 
-    def _select_step(
-        self, batch: EpisodeBatch, direction: Any, steps: np.ndarray, means: np.ndarray, deltas: np.ndarray,
-        callback: BaseCallback,
-    ) -> float | None:
+    def _select_step(self, batch: EpisodeBatch, direction: Any, steps: np.ndarray, callback: BaseCallback) -> float | None:
         """Pick the step among ``steps`` (ascending), or return None if the callback stopped training."""
         if self.step_size == "importance":
-            current = self.policy.log_prob_from_mean(means, batch.actions)
-            candidate_means = means[None] + steps[:, None, None] * deltas[None]
-            log_ratios = self.policy.log_prob_from_mean(candidate_means, batch.actions) - current[None]
-            estimates, ess = importance_sampled_returns(batch, log_ratios, self.gamma)
+            estimates, ess = importance_sampled_returns(batch, self._candidate_log_ratios(batch, direction, steps), self.gamma)
             best = select_importance_step(estimates, ess, self.min_ess_fraction * batch.n_episodes)
             self.logger.record("train/ess", float(ess[best]))
             return float(steps[best])
@@ -400,25 +448,15 @@ class BaseKernelActorCritic(BaseAlgorithm):
         seed = int(self._rng.integers(2**31 - 1))
         for k, step in enumerate(steps):
             candidate = self._stepped_policy(direction, float(step))
-            act = candidate.mean if self.line_search_deterministic else (lambda obs: candidate.sample(obs, self._rng))
+            if self.line_search_deterministic:
+                act = candidate.deterministic_action
+            else:
+                act = lambda obs, policy=candidate: policy.sample(obs, self._rng)  # noqa: E731
             episodes = self._collect_episodes(callback, self.line_search_episodes, act, learning=False, seed=seed)
             if episodes is None:
                 return None
             scores[k] = float(np.mean(episodes.episode_returns(self.gamma)))
         return float(steps[int(np.argmax(scores))])
-
-    def _update_sigma(self, whitened: np.ndarray, advantages: np.ndarray) -> None:
-        """Σ update of step 8: decay, schedule, or a gradient step on log σ."""
-        half = self.policy.action_half_range
-        floor = self.sigma_min * half
-        if self.sigma_mode == "decay":
-            sigma = self.policy.sigma * self.sigma_decay
-        elif self.sigma_mode == "schedule":
-            sigma = self.sigma_schedule(self._current_progress_remaining) * half
-        else:
-            sigma = np.exp(self.policy.log_sigma + self.sigma_lr * log_sigma_gradient(whitened, advantages))
-            sigma = np.minimum(sigma, 2.0 * half)
-        self.policy.sigma = np.maximum(sigma, floor)
 
     def train(self, batch: EpisodeBatch, callback: BaseCallback) -> bool:
         """One iteration of Algorithm 1 on a batch (steps 2–8).
@@ -428,17 +466,12 @@ class BaseKernelActorCritic(BaseAlgorithm):
         :return: False if the callback stopped training during the line search
         """
         self._prepare_policy(batch)
-        policy = self.policy
-        obs, actions = batch.observations, batch.actions
-        means = policy.mean(obs)
-        whitened = (actions - means) / policy.sigma
+        obs = batch.observations
         bootstrap = self._values(batch.final_observations) if self.bootstrap_truncated else None
         returns = discounted_returns(batch, self.gamma, bootstrap)
-        state_gram = self._state_gram(obs)
-        B = self._action_correlation()
         fit = fit_critic(
-            state_gram,
-            compatible_gram(state_gram, whitened, B),
+            self._state_gram(obs),
+            self._compatible_gram(batch),
             returns,
             baseline=self.baseline,
             method=self.critic,
@@ -447,30 +480,24 @@ class BaseKernelActorCritic(BaseAlgorithm):
             rng=self._rng,
         )
         self._store_value_function(obs, fit)
-        if self.gradient == "natural":
-            coefficients = fit.weights[:, None] * whitened
-        else:
-            coefficients = fit.advantages[:, None] * policy.score(obs, actions) / batch.n_steps
-        direction = self._gradient_direction(batch, coefficients)
-        deltas = self._direction_values(direction, obs)
+        weights = fit.weights if self.gradient == "natural" else fit.advantages / batch.n_steps
+        direction = self._gradient_direction(batch, weights)
         grad_norm = self._direction_norm(direction)
-        scale = float(np.max(np.abs(deltas) / policy.action_half_range)) if deltas.size else 0.0
+        scale = self._step_scale(direction, batch)
         step = 0.0
         if scale > 0 and np.isfinite(scale):
             if self.step_size_schedule is not None:
                 selected = self.step_size_schedule(self._current_progress_remaining) / scale
             else:
-                steps = step_size_grid(self.n_step_candidates) / scale
-                selected = self._select_step(batch, direction, steps, means, deltas, callback)
+                selected = self._select_step(batch, direction, step_size_grid(self.n_step_candidates) / scale, callback)
                 if selected is None:
                     return False
             step = float(selected)
             self._apply_step(direction, step, batch)
-        self._update_sigma(whitened, fit.advantages)
+        self._update_exploration(batch, fit)
         self._n_iterations += 1
 
-        self.logger.record("train/n_centres", self._n_centres())
-        self.logger.record("train/sigma", float(np.mean(self.policy.sigma / self.policy.action_half_range)))
+        self.logger.record("train/n_centres", self.policy.n_centres)
         self.logger.record("train/step_size", step * scale)
         self.logger.record("train/grad_rkhs_norm", grad_norm)
         self.logger.record("train/critic_r2", fit.r2)
@@ -487,10 +514,6 @@ class BaseKernelActorCritic(BaseAlgorithm):
         keep = np.flatnonzero(fit.weights) if self.baseline == "kernel" else np.zeros(0, dtype=int)
         self._value_centres = observations[keep].copy()
         self._value_weights = fit.weights[keep].copy()
-
-    def _n_centres(self) -> int:
-        """Number of centres of the policy's mean."""
-        return int(getattr(self.policy, "n_centres", 0))
 
     # ================================================================= learn
     def learn(
@@ -548,13 +571,13 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.logger.dump(step=self.num_timesteps)
 
 
-def _check_in(name: str, value: Any, allowed: tuple[str, ...]) -> None:
+def check_in(name: str, value: Any, allowed: tuple[str, ...]) -> None:
     """Raise a ValueError unless ``value`` is one of ``allowed``."""
     if value not in allowed:
         raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
 
 
-def _check_int(name: str, value: Any, minimum: int) -> None:
+def check_int(name: str, value: Any, minimum: int) -> None:
     """Raise a ValueError unless ``value`` is an integer ≥ ``minimum``."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
         raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")

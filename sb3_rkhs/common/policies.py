@@ -1,11 +1,12 @@
-"""The Gaussian policy shared by the kernel controllers: π(a|s) = N(a; c + h(s), diag(σ²)).
+"""Policy bases shared by the kernel controllers. They are plain objects, not torch modules.
 
-It is a plain object, not a torch module. Subclasses say how the mean function h is represented
-(an RKHS expansion, a fixed-centre parametric model, ...); this class owns the action box, the
-exploration noise σ, observation validation, ``predict`` and the SB3 state-dict protocol.
+:class:`BaseKernelPolicy` owns the spaces, observation validation, ``predict`` and the SB3
+state-dict protocol (torch tensors, so that ``weights_only`` loading works, and arrays whose sizes
+may change). :class:`BaseGaussianPolicy` is π(a|s) = N(a; c + h(s), diag σ²), whose subclasses
+say how the mean function h is represented (an RKHS expansion, a fixed-centre parametric model).
 
-Choice (documented): the mean is offset by the centre c of the action box, so h = 0 acts in the
-middle of the box on any Box action space; on symmetric boxes c = 0 and h is the mean itself.
+Choice (documented): the Gaussian mean is offset by the centre c of the action box, so h = 0 acts
+in the middle of the box on any Box action space; on symmetric boxes c = 0 and h is the mean itself.
 """
 
 from abc import ABC, abstractmethod
@@ -40,25 +41,16 @@ def check_box_spaces(observation_space: spaces.Space, action_space: spaces.Space
         )
 
 
-class BaseGaussianPolicy(ABC):
-    """Gaussian policy with a state-dependent mean and a diagonal covariance.
+class BaseKernelPolicy(ABC):
+    """A stochastic policy over a bounded Box action space, for the kernel actor-critic loop.
 
     :param observation_space: Box observation space
     :param action_space: bounded Box action space
-    :param sigma_init: initial σ as a fraction of each action dimension's half-range
     :param seed: seed of the generator used by ``predict(deterministic=False)``
     """
 
-    def __init__(
-        self,
-        observation_space: spaces.Box,
-        action_space: spaces.Box,
-        sigma_init: float = 0.5,
-        seed: int | None = None,
-    ) -> None:
+    def __init__(self, observation_space: spaces.Box, action_space: spaces.Box, seed: int | None = None) -> None:
         check_box_spaces(observation_space, action_space)
-        if not (np.isfinite(sigma_init) and sigma_init > 0):
-            raise ValueError(f"sigma_init must be a positive fraction of the action half-range, got {sigma_init}")
         self.observation_space = observation_space
         self.action_space = action_space
         self.obs_dim = int(observation_space.shape[0])
@@ -67,48 +59,24 @@ class BaseGaussianPolicy(ABC):
         self.action_high = action_space.high.astype(np.float64)
         self.action_centre = 0.5 * (self.action_low + self.action_high)
         self.action_half_range = 0.5 * (self.action_high - self.action_low)
-        self.log_sigma = np.log(sigma_init * self.action_half_range)
         self.rng = np.random.default_rng(seed)
 
-    # ----------------------------------------------------------------- mean function
     @abstractmethod
-    def mean_offset(self, observations: np.ndarray) -> np.ndarray:
-        """h(S): the learnt part of the mean on a validated (N, d) float64 batch, as (N, m)."""
-
-    def mean(self, observations: np.ndarray) -> np.ndarray:
-        """The action mean c + h(s) on an (N, d) batch."""
-        return self.action_centre + self.mean_offset(observations)
-
-    # ----------------------------------------------------------------- noise
-    @property
-    def sigma(self) -> np.ndarray:
-        """(m,) standard deviations of the exploration noise, in action units."""
-        return np.exp(self.log_sigma)
-
-    @sigma.setter
-    def sigma(self, value: np.ndarray) -> None:
-        value = np.broadcast_to(np.asarray(value, dtype=np.float64), (self.action_dim,))
-        if not np.all(np.isfinite(value)) or np.any(value <= 0):
-            raise ValueError(f"sigma must be positive and finite, got {value}")
-        self.log_sigma = np.log(value).copy()
-
-    def score(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """Σ⁻¹(a − mean(s)) on a batch, as (N, m): the gradient of log π(a|s) with respect to the mean."""
-        return (actions - self.mean(observations)) / self.sigma**2
-
-    def log_prob(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """log π(a|s) for each row of a batch, as (N,). Finite for any σ > 0."""
-        return self.log_prob_from_mean(self.mean(observations), actions)
-
-    def log_prob_from_mean(self, means: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """log N(a; mean, diag σ²) row-wise, for means given as (..., N, m)."""
-        z = (actions - means) / self.sigma
-        return -0.5 * np.sum(z * z, axis=-1) - float(np.sum(self.log_sigma)) - 0.5 * self.action_dim * LOG_2PI
-
     def sample(self, observations: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """Unclipped actions a ~ π(·|s) for an (N, d) batch."""
-        means = self.mean(observations)
-        return means + self.sigma * rng.standard_normal(means.shape)
+        """Actions a ~ π(·|s) for an (N, d) batch, as (N, m), before clipping to the box."""
+
+    @abstractmethod
+    def log_prob(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log π(a|s) for each row of a batch, as (N,)."""
+
+    @abstractmethod
+    def deterministic_action(self, observations: np.ndarray) -> np.ndarray:
+        """The action taken with ``deterministic=True`` (for example the mean), as (N, m)."""
+
+    @property
+    def n_centres(self) -> int:
+        """Number of kernel centres of the representation."""
+        return 0
 
     # ----------------------------------------------------------------- SB3 interface
     def check_observation(self, observation: Any) -> tuple[np.ndarray, bool]:
@@ -148,7 +116,7 @@ class BaseGaussianPolicy(ABC):
         :return: the actions (shape (m,) or (n, m)) and ``state``
         """
         obs, batch = self.check_observation(observation)
-        actions = self.mean(obs) if deterministic else self.sample(obs, self.rng)
+        actions = self.deterministic_action(obs) if deterministic else self.sample(obs, self.rng)
         actions = np.clip(actions, self.action_low, self.action_high).astype(self.action_space.dtype)
         return (actions if batch else actions[0]), state
 
@@ -156,16 +124,13 @@ class BaseGaussianPolicy(ABC):
         """No-op, for API parity with SB3 policies (there are no layers whose mode changes)."""
 
     # ----------------------------------------------------------------- state dict
+    @abstractmethod
     def _arrays(self) -> dict[str, np.ndarray]:
-        """The policy's learnt arrays by name (subclasses extend)."""
-        return {"log_sigma": self.log_sigma}
+        """The policy's learnt arrays by name."""
 
+    @abstractmethod
     def _set_arrays(self, arrays: dict[str, np.ndarray]) -> None:
-        """Replace the learnt arrays after validation (subclasses extend)."""
-        log_sigma = arrays["log_sigma"]
-        if log_sigma.shape != (self.action_dim,) or not np.all(np.isfinite(log_sigma)):
-            raise ValueError(f"log_sigma must be finite with shape ({self.action_dim},), got {log_sigma.shape}")
-        self.log_sigma = log_sigma
+        """Replace the learnt arrays after validating all of them (nothing changes on error)."""
 
     def state_dict(self) -> dict[str, th.Tensor]:
         """The learnt arrays as torch tensors, so SB3's ``weights_only`` load accepts them."""
@@ -191,3 +156,83 @@ class BaseGaussianPolicy(ABC):
             arrays[name] = np.array(value, dtype=np.float64, copy=True)
         current = self._arrays()
         self._set_arrays({name: arrays.get(name, current[name]) for name in expected})
+
+
+class BaseGaussianPolicy(BaseKernelPolicy):
+    """Gaussian policy with a state-dependent mean and a diagonal covariance.
+
+    :param observation_space: Box observation space
+    :param action_space: bounded Box action space
+    :param sigma_init: initial σ as a fraction of each action dimension's half-range
+    :param seed: seed of the generator used by ``predict(deterministic=False)``
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Box,
+        action_space: spaces.Box,
+        sigma_init: float = 0.5,
+        seed: int | None = None,
+    ) -> None:
+        super().__init__(observation_space, action_space, seed=seed)
+        if not (np.isfinite(sigma_init) and sigma_init > 0):
+            raise ValueError(f"sigma_init must be a positive fraction of the action half-range, got {sigma_init}")
+        self.log_sigma = np.log(sigma_init * self.action_half_range)
+
+    # ----------------------------------------------------------------- mean function
+    @abstractmethod
+    def mean_offset(self, observations: np.ndarray) -> np.ndarray:
+        """h(S): the learnt part of the mean on a validated (N, d) float64 batch, as (N, m)."""
+
+    def mean(self, observations: np.ndarray) -> np.ndarray:
+        """The action mean c + h(s) on an (N, d) batch."""
+        return self.action_centre + self.mean_offset(observations)
+
+    # ----------------------------------------------------------------- noise
+    @property
+    def sigma(self) -> np.ndarray:
+        """(m,) standard deviations of the exploration noise, in action units."""
+        return np.exp(self.log_sigma)
+
+    @sigma.setter
+    def sigma(self, value: np.ndarray) -> None:
+        value = np.broadcast_to(np.asarray(value, dtype=np.float64), (self.action_dim,))
+        if not np.all(np.isfinite(value)) or np.any(value <= 0):
+            raise ValueError(f"sigma must be positive and finite, got {value}")
+        self.log_sigma = np.log(value).copy()
+
+    def standardized_noise(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """(a − mean(s)) / σ on a batch, as (N, m)."""
+        return (actions - self.mean(observations)) / self.sigma
+
+    def score(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """Σ⁻¹(a − mean(s)) on a batch, as (N, m): the gradient of log π(a|s) with respect to the mean."""
+        return (actions - self.mean(observations)) / self.sigma**2
+
+    def log_prob(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log π(a|s) for each row of a batch, as (N,). Finite for any σ > 0."""
+        return self.log_prob_from_mean(self.mean(observations), actions)
+
+    def log_prob_from_mean(self, means: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log N(a; mean, diag σ²) row-wise, for means given as (..., N, m)."""
+        z = (actions - means) / self.sigma
+        return -0.5 * np.sum(z * z, axis=-1) - float(np.sum(self.log_sigma)) - 0.5 * self.action_dim * LOG_2PI
+
+    def sample(self, observations: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """Unclipped actions a ~ π(·|s) for an (N, d) batch."""
+        means = self.mean(observations)
+        return means + self.sigma * rng.standard_normal(means.shape)
+
+    def deterministic_action(self, observations: np.ndarray) -> np.ndarray:
+        """The mean c + h(s)."""
+        return self.mean(observations)
+
+    # ----------------------------------------------------------------- state dict
+    def _arrays(self) -> dict[str, np.ndarray]:
+        return {"log_sigma": self.log_sigma}
+
+    def _set_arrays(self, arrays: dict[str, np.ndarray]) -> None:
+        log_sigma = arrays["log_sigma"]
+        if log_sigma.shape != (self.action_dim,) or not np.all(np.isfinite(log_sigma)):
+            raise ValueError(f"log_sigma must be finite with shape ({self.action_dim},), got {log_sigma.shape}")
+        self.log_sigma = log_sigma

@@ -6,7 +6,7 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_rkhs.common.base import BaseKernelActorCritic, _check_int
+from sb3_rkhs.common.base import BaseKernelActorCritic, check_int
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.matching_pursuit import fit_expansion
@@ -77,12 +77,12 @@ class RKHSActorCritic(BaseKernelActorCritic):
         device: th.device | str = "cpu",
         _init_setup_model: bool = True,
     ) -> None:
-        _check_int("max_centres", max_centres, 1)
+        check_int("max_centres", max_centres, 1)
         if grad_max_centres is None:
             grad_max_centres = max(1, max_centres // 2)
-        _check_int("grad_max_centres", grad_max_centres, 1)
-        _check_int("kmp_max_points", kmp_max_points, 1)
-        _check_int("kmp_max_candidates", kmp_max_candidates, 1)
+        check_int("grad_max_centres", grad_max_centres, 1)
+        check_int("kmp_max_points", kmp_max_points, 1)
+        check_int("kmp_max_candidates", kmp_max_candidates, 1)
         for name, value in (("tolerance", tolerance), ("grad_tolerance", grad_tolerance)):
             if not (np.isfinite(value) and 0.0 <= value < 1.0):
                 raise ValueError(f"{name} is a relative KMP tolerance and must be in [0, 1), got {value}")
@@ -146,10 +146,10 @@ class RKHSActorCritic(BaseKernelActorCritic):
             rng=self._rng,
         )
 
-    def _gradient_direction(self, batch: EpisodeBatch, coefficients: np.ndarray) -> KernelExpansion:
+    def _gradient_direction(self, batch: EpisodeBatch, weights: np.ndarray) -> KernelExpansion:
         """Eq. 12 as an expansion on the visited states, sparsified to ``grad_max_centres`` by KMP."""
         obs = batch.observations
-        gradient = KernelExpansion(self.policy.kernel, obs, coefficients)
+        gradient = KernelExpansion(self.policy.kernel, obs, self._gaussian_coefficients(batch, weights))
         return self._sparsify(obs, gradient(obs), obs, self.grad_max_centres, self.grad_tolerance)
 
     def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
