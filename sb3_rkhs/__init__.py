@@ -8,4 +8,7 @@ from sb3_rkhs.rkhs_ac import RKHSActorCritic, RKHSPolicy
 
 __version__ = "0.1.0"
 
-__all__ = ["RKHSActorCritic", "RKHSPolicy", "__version__"]
+#: every controller of the package by its rl-zoo key (the zoo entry points register these)
+ALGOS = {"rkhs_ac": RKHSActorCritic}
+
+__all__ = ["ALGOS", "RKHSActorCritic", "RKHSPolicy", "__version__"]
