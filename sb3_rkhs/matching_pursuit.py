@@ -205,7 +205,7 @@ def matching_pursuit(
         residual = Y - fit.fitted(coefs)
         residual_norms.append(float(np.sum(residual * residual)))
     if dependent:
-        logger.debug("matching pursuit excluded %d numerically dependent candidates", len(dependent))
+        logger.info("matching pursuit excluded %d numerically dependent candidates (duplicate or ill-conditioned columns)", len(dependent))
     return MatchingPursuitResult(
         indices=np.asarray(fit.indices, dtype=np.intp),
         coefs=coefs,

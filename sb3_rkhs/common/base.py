@@ -7,8 +7,13 @@ subclass apply the step, and updates σ. Subclasses differ only in the policy re
 implement the few hooks marked "policy representation" below.
 """
 
+import io
+import pathlib
+import pickle
 import sys
 import time
+import zipfile
+import zlib
 from abc import abstractmethod
 from collections.abc import Callable
 from typing import Any, ClassVar, TypeVar
@@ -191,9 +196,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
 
     # ================================================================= setup and persistence
     def _setup_model(self) -> None:
-        if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, BaseKernelPolicy)):
+        allowed = tuple(self.policy_aliases.values()) or (BaseKernelPolicy,)
+        if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, allowed)):
             raise ValueError(
-                f"{type(self).__name__} needs a policy derived from BaseKernelPolicy, got {self.policy_class!r}; "
+                f"{type(self).__name__} needs a policy of type {[c.__name__ for c in allowed]}, got {self.policy_class!r}; "
                 "was this model saved by another algorithm?"
             )
         if self._rng is None:  # a fresh model (load restores the saved generator instead)
@@ -210,6 +216,42 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """
         super().set_random_seed(seed)
         self._rng = np.random.default_rng(seed)
+
+    @classmethod
+    def load(  # type: ignore[override]
+        cls: type[SelfBaseKernelActorCritic],
+        path: str | pathlib.Path | io.BufferedIOBase,
+        env: GymEnv | None = None,
+        device: th.device | str = "auto",
+        custom_objects: dict[str, Any] | None = None,
+        print_system_info: bool = False,
+        force_reset: bool = True,
+        **kwargs: Any,
+    ) -> SelfBaseKernelActorCritic:
+        """Load a model saved by this algorithm (see ``BaseAlgorithm.load``).
+
+        A file that is truncated, corrupt or saved by another algorithm raises a ValueError that
+        says so. The policy's tensors are read with ``weights_only=True``; SB3's ``data`` section is
+        cloudpickled, so only load files from trusted sources.
+
+        :param path: path or file-like of the saved zip
+        :param env: env to attach (None: predict only)
+        :param device: unused by the numerics (kept for API parity)
+        :param custom_objects: objects replacing saved ones on load, as in SB3
+        :param print_system_info: print the saved and current system info
+        :param force_reset: reset the env before the next learn()
+        :param kwargs: attributes to override on the loaded model
+        """
+        try:
+            return super().load(
+                path, env=env, device=device, custom_objects=custom_objects,
+                print_system_info=print_system_info, force_reset=force_reset, **kwargs,
+            )
+        except (zipfile.BadZipFile, EOFError, zlib.error, pickle.UnpicklingError, RuntimeError, KeyError, AssertionError, TypeError) as exc:
+            raise ValueError(
+                f"could not load a {cls.__name__} model from {path!r}: the file is truncated, corrupt or was not "
+                f"saved by {cls.__name__} ({type(exc).__name__}: {exc})"
+            ) from exc
 
     def set_parameters(
         self,
@@ -363,6 +405,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
         env.seed(int(self._rng.integers(2**31 - 1)) if seed is None else seed)
         self._last_obs = env.reset()
         self._last_episode_starts = np.ones(n_envs, dtype=bool)
+        if not np.all(np.isfinite(self._last_obs)):
+            raise ValueError(
+                f"the environment returned a non-finite observation from reset() at env step {self.num_timesteps}; "
+                "training stopped and the policy was left as it was before this batch"
+            )
         done_count = np.zeros(n_envs, dtype=int)
         t_in_episode = np.zeros(n_envs, dtype=int)
         record_obs, record_act, record_rew, record_mask, record_ep, record_t = [], [], [], [], [], []

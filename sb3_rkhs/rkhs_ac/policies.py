@@ -153,6 +153,8 @@ class RKHSPolicy(BaseGaussianPolicy):
             raise ValueError(
                 f"coefs must have shape ({centres.shape[0]}, {self.action_dim}) to match centres {centres.shape}, got {coefs.shape}"
             )
+        if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(coefs))):
+            raise ValueError("centres and coefs must be finite, got NaN or inf")
         if bandwidth.size == 0 and centres.shape[0] > 0:
             raise ValueError("a policy with centres needs a bandwidth, got an empty bandwidth array")
         if bandwidth.size:
