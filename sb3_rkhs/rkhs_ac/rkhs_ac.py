@@ -4,8 +4,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 import torch as th
+from stable_baselines3.common.logger import Image, TensorBoardOutputFormat
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
+from sb3_rkhs.common import plotting
 from sb3_rkhs.common.base import BaseKernelActorCritic, check_int
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.expansion import KernelExpansion
@@ -35,6 +37,11 @@ class RKHSActorCritic(BaseKernelActorCritic):
     :param grad_tolerance: relative KMP tolerance of the gradient sparsification
     :param kmp_max_points: fitting points of each KMP call are subsampled to at most this many
     :param kmp_max_candidates: candidate centres of each KMP call are subsampled to at most this many
+    :param plot_interval: when a TensorBoard output is configured, log the image of the mean function
+        (``policy/mean_function``, drawn by :func:`~sb3_rkhs.common.plotting.policy_mean_image`;
+        more than two state dimensions are sliced through the start state of the latest batch) and
+        the histogram of the coefficient norms ‖α_i‖ (``policy/coef_norms``) at iterations 1, 1 + N,
+        1 + 2N, ...; None or 0 disables both
     :param kwargs: the actor-critic loop's hyperparameters, see :class:`BaseKernelActorCritic`
     """
 
@@ -51,6 +58,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
         grad_tolerance: float = 1e-3,
         kmp_max_points: int = 2000,
         kmp_max_candidates: int = 1000,
+        plot_interval: int | None = 10,
         gamma: float = 0.99,
         n_episodes: int = 10,
         step_size: str | float | Schedule = "importance",
@@ -83,6 +91,8 @@ class RKHSActorCritic(BaseKernelActorCritic):
         check_int("grad_max_centres", grad_max_centres, 1)
         check_int("kmp_max_points", kmp_max_points, 1)
         check_int("kmp_max_candidates", kmp_max_candidates, 1)
+        if plot_interval not in (None, 0):
+            check_int("plot_interval", plot_interval, 1)
         for name, value in (("tolerance", tolerance), ("grad_tolerance", grad_tolerance)):
             if not (np.isfinite(value) and 0.0 <= value < 1.0):
                 raise ValueError(f"{name} is a relative KMP tolerance and must be in [0, 1), got {value}")
@@ -92,6 +102,8 @@ class RKHSActorCritic(BaseKernelActorCritic):
         self.grad_tolerance = float(grad_tolerance)
         self.kmp_max_points = int(kmp_max_points)
         self.kmp_max_candidates = int(kmp_max_candidates)
+        self.plot_interval = int(plot_interval) if plot_interval else None
+        self._start_state: np.ndarray | None = None
         super().__init__(
             policy,
             env,
@@ -125,6 +137,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
     # ----------------------------------------------------------------- representation hooks
     def _prepare_policy(self, batch: EpisodeBatch) -> None:
         self.policy.initialize(batch.observations)
+        self._start_state = batch.observations[0].copy()  # every collection starts from env.reset()
 
     def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
         return self.policy.state_gram(observations, other)
@@ -169,3 +182,14 @@ class RKHSActorCritic(BaseKernelActorCritic):
 
     def _log_representation(self) -> None:
         self.logger.record("train/h_rkhs_norm", self.policy.expansion.norm())
+        if not (self.plot_interval and (self._n_iterations - 1) % self.plot_interval == 0):
+            return
+        if not any(isinstance(output, TensorBoardOutputFormat) for output in self.logger.output_formats):
+            return
+        tensorboard_only = ("stdout", "log", "json", "csv")
+        if self.policy.n_centres > 0:
+            norms = plotting.coefficient_norms(self.policy.expansion.coefs)
+            self.logger.record("policy/coef_norms", th.as_tensor(norms), exclude=tensorboard_only)
+        if plotting.matplotlib_available():
+            image = plotting.policy_mean_image(self.policy, self._start_state)
+            self.logger.record("policy/mean_function", Image(image, "HWC"), exclude=tensorboard_only)

@@ -1,0 +1,64 @@
+"""rl-baselines3-zoo entry points with the sb3-rkhs algorithms, envs and Optuna samplers registered.
+
+Usage::
+
+    python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -conf zoo_configs/rkhs_ac.yml -tb runs/
+    python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -conf zoo_configs/rkhs_ac.yml \\
+        -i logs/rkhs_ac/rkhs-Toy-v0_1/rkhs-Toy-v0.zip -n 5000
+    python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -conf zoo_configs/rkhs_ac.yml \\
+        -optimize --n-trials 20 --storage sqlite:///study.db --study-name toy
+    python -m sb3_rkhs.zoo enjoy --algo rkhs_ac --env rkhs/Toy-v0 -f logs/ --no-render -n 1000
+    python -m sb3_rkhs.zoo record_video --algo rkhs_ac --env rkhs/Toy-v0 -f logs/ -n 200
+
+Every flag after the subcommand is rl_zoo3's own (``python -m sb3_rkhs.zoo train -h`` lists them).
+The ``rkhs/*`` envs are registered on import, so ``--gym-packages envs`` is not needed (and
+``record_video`` has no such flag). Several ``-optimize`` workers given the same ``--storage`` and
+``--study-name`` share one study. The zoo's code runs unchanged: this module only adds entries to
+``rl_zoo3.ALGOS`` and to its hyperparameter sampler and converter tables, then calls the zoo.
+"""
+
+import importlib
+import runpy
+import sys
+
+import rl_zoo3
+import rl_zoo3.hyperparams_opt
+
+from sb3_rkhs import ALGOS
+from sb3_rkhs.hyperparams import SAMPLERS
+
+COMMANDS = ("train", "enjoy", "record_video")
+
+
+def register() -> None:
+    """Add the package's algorithms to ``rl_zoo3.ALGOS`` and their samplers to the zoo's Optuna tables."""
+    rl_zoo3.ALGOS.update(ALGOS)
+    for key, (sampler, converter) in SAMPLERS.items():
+        rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[key] = sampler
+        rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[key] = converter
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Run ``train``, ``enjoy`` or ``record_video`` of rl_zoo3 with the remaining arguments.
+
+    :param argv: the subcommand and its rl_zoo3 flags (defaults to ``sys.argv[1:]``)
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in ("-h", "--help"):
+        print(__doc__)
+        return
+    if not argv or argv[0] not in COMMANDS:
+        given = repr(argv[0]) if argv else "nothing"
+        print(f"{__doc__}\nerror: expected a subcommand in {COMMANDS}, got {given}", file=sys.stderr)
+        raise SystemExit(2)
+    command = argv[0]
+    register()
+    sys.argv = [f"python -m sb3_rkhs.zoo {command}", *argv[1:]]  # argv[0] is argparse's program name
+    if command == "record_video":  # its code lives under `if __name__ == "__main__"`, not in a function
+        runpy.run_module("rl_zoo3.record_video", run_name="__main__")
+    else:
+        getattr(importlib.import_module(f"rl_zoo3.{command}"), command)()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,281 @@
+"""The rl-zoo entry points (``python -m sb3_rkhs.zoo``), the Optuna sampler, and the TensorBoard policy plots.
+
+The zoo runs are subprocesses on tiny budgets; one trained Toy agent is shared by the tests that
+need one (continue training, enjoy, record_video, TensorBoard).
+"""
+
+import io
+import subprocess
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import optuna
+import pytest
+from gymnasium import spaces
+from PIL import Image as PILImage
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+import sb3_rkhs  # noqa: F401  (registers the envs)
+from sb3_rkhs import RKHSActorCritic, RKHSPolicy
+from sb3_rkhs.common import plotting
+from sb3_rkhs.expansion import KernelExpansion
+from sb3_rkhs.hyperparams import convert_rkhs_ac_params, sample_rkhs_ac_params
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = str(ROOT / "zoo_configs" / "rkhs_ac.yml")
+TOY = "rkhs/Toy-v0"
+SAMPLED = {"bandwidth_scale", "sigma_init", "one_minus_sigma_decay", "n_episodes", "max_centres", "tolerance", "step_size"}
+
+
+def zoo(*args: str, cwd: Path) -> str:
+    """Run ``python -m sb3_rkhs.zoo ARGS`` in ``cwd``, assert success, and return its stdout."""
+    result = subprocess.run(
+        [sys.executable, "-m", "sb3_rkhs.zoo", *args], cwd=cwd, capture_output=True, text=True, timeout=300
+    )
+    assert result.returncode == 0, f"zoo {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"
+    return result.stdout
+
+
+@pytest.fixture(scope="module")
+def toy_run(tmp_path_factory) -> SimpleNamespace:
+    """Two Toy iterations (10 episodes of 20 steps each) with TensorBoard, evaluations and a policy image per iteration."""
+    root = tmp_path_factory.mktemp("zoo_toy")
+    stdout = zoo(
+        "train", "--algo", "rkhs_ac", "--env", TOY, "-conf", CONFIG, "-n", "400", "--seed", "1",
+        "-tb", "tb", "-f", "logs", "--eval-freq", "200", "--eval-episodes", "2", "-params", "plot_interval:1",
+        cwd=root,
+    )
+    run_dir = root / "logs" / "rkhs_ac" / "rkhs-Toy-v0_1"
+    return SimpleNamespace(root=root, stdout=stdout, run_dir=run_dir, model_path=run_dir / "rkhs-Toy-v0.zip")
+
+
+# ----------------------------------------------------------------------------- train
+def test_train_uses_the_config_and_flags(toy_run):
+    model = RKHSActorCritic.load(toy_run.model_path)
+    assert model.max_centres == 20 and model.gamma == 0.99  # the Toy entry of the YAML
+    assert model.plot_interval == 1  # -params
+    assert model.seed == 1 and model.num_timesteps == 400 and model._n_iterations == 2
+    assert 0 < model.policy.n_centres <= 20
+    evaluations = np.load(toy_run.run_dir / "evaluations.npz")  # --eval-freq 200
+    assert list(evaluations["timesteps"]) == [200, 400]
+    assert evaluations["results"].shape == (2, 2)
+    assert (toy_run.run_dir / "rkhs-Toy-v0" / "config.yml").read_text().count("max_centres") == 1
+
+
+def test_continue_training_from_a_saved_agent(toy_run):
+    stdout = zoo(
+        "train", "--algo", "rkhs_ac", "--env", TOY, "-conf", CONFIG, "-n", "200", "--seed", "2",
+        "-f", "logs", "--eval-freq", "-1", "-i", str(toy_run.model_path),
+        cwd=toy_run.root,
+    )
+    assert "Loading pretrained agent" in stdout
+    first = RKHSActorCritic.load(toy_run.model_path)
+    continued = RKHSActorCritic.load(toy_run.root / "logs" / "rkhs_ac" / "rkhs-Toy-v0_2" / "rkhs-Toy-v0.zip")
+    assert continued._n_iterations == first._n_iterations + 1  # one more iteration on top of the loaded two
+
+
+# ----------------------------------------------------------------------------- enjoy and record_video
+def test_enjoy_runs_the_trained_agent(toy_run):
+    stdout = zoo(
+        "enjoy", "--algo", "rkhs_ac", "--env", TOY, "-f", "logs", "--exp-id", "1", "--no-render", "-n", "50", cwd=toy_run.root
+    )
+    assert "Loading logs/rkhs_ac/rkhs-Toy-v0_1/rkhs-Toy-v0.zip" in stdout
+    assert "2 Episodes" in stdout and "Mean episode length: 20.00" in stdout
+
+
+def test_record_video_writes_an_mp4(toy_run):
+    zoo(
+        "record_video", "--algo", "rkhs_ac", "--env", TOY, "-f", "logs", "--exp-id", "1", "-n", "30",
+        "-o", "videos", "--no-render",
+        cwd=toy_run.root,
+    )
+    videos = list((toy_run.root / "videos").glob("*.mp4"))
+    assert len(videos) == 1
+    data = videos[0].read_bytes()
+    assert len(data) > 1000 and data[4:8] == b"ftyp"  # an ISO media file, not an empty stub
+
+
+# ----------------------------------------------------------------------------- a standard Gymnasium env
+def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
+    zoo(
+        "train", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-conf", CONFIG, "-n", "200", "--seed", "1", "-f", "logs",
+        "--eval-freq", "-1", "-params", "n_episodes:1", "sigma_mode:'schedule'", "sigma_init:'lin_0.5'",
+        cwd=tmp_path,
+    )
+    model = RKHSActorCritic.load(tmp_path / "logs" / "rkhs_ac" / "Pendulum-v1_1" / "Pendulum-v1.zip")
+    assert model.n_episodes == 1 and model.num_timesteps == 200  # one 200-step episode
+    assert model.sigma_mode == "schedule" and model.sigma_schedule(0.5) == pytest.approx(0.25)  # lin_0.5
+    assert model.policy_kwargs == {"bandwidth": "range", "bandwidth_scale": 1.0}  # evaluated from the YAML string
+    stdout = zoo("enjoy", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-f", "logs", "--no-render", "-n", "200",
+                 cwd=tmp_path)
+    assert "1 Episodes" in stdout and "Mean episode length: 200.00" in stdout
+
+
+# ----------------------------------------------------------------------------- hyperparameter search
+def test_optimize_fills_a_shared_sqlite_study(tmp_path):
+    storage = f"sqlite:///{tmp_path / 'study.db'}"
+    zoo(
+        "train", "--algo", "rkhs_ac", "--env", TOY, "-conf", CONFIG, "-optimize", "--n-trials", "2", "-n", "200",
+        "--seed", "1", "-f", "logs", "--storage", storage, "--study-name", "toy", "--eval-episodes", "2",
+        "--no-optim-plots",
+        cwd=tmp_path,
+    )
+    study = optuna.load_study(study_name="toy", storage=storage)
+    finished = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    assert len(finished) == 2
+    for trial in finished:
+        assert set(trial.params) == SAMPLED
+        assert np.isfinite(trial.value) and 0.0 <= trial.value <= 20.0  # a Toy return: 20 rewards in [0, 1]
+
+
+def test_sampled_parameters_build_a_model():
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
+    for _ in range(5):
+        trial = study.ask()
+        params = sample_rkhs_ac_params(trial, n_actions=1, n_envs=1, additional_args={})
+        assert params == convert_rkhs_ac_params(trial.params)  # what --trial-id rebuilds from the study
+        model = RKHSActorCritic("RKHSPolicy", TOY, **params)
+        assert model.policy.bandwidth_scale == params["policy_kwargs"]["bandwidth_scale"]
+        assert 0.8 <= model.sigma_decay < 1.0 and model.step_size in ("importance", "line_search")
+        assert model.max_centres == params["max_centres"] and model.n_episodes == params["n_episodes"]
+
+
+def test_register_and_usage_errors(capsys):
+    import rl_zoo3
+    import rl_zoo3.hyperparams_opt
+
+    from sb3_rkhs import zoo as zoo_module
+
+    zoo_module.register()
+    assert rl_zoo3.ALGOS["rkhs_ac"] is RKHSActorCritic
+    assert rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER["rkhs_ac"] is sample_rkhs_ac_params
+    assert rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER["rkhs_ac"] is convert_rkhs_ac_params
+    for argv in (["bogus", "--algo", "rkhs_ac"], []):
+        with pytest.raises(SystemExit) as exit_info:
+            zoo_module.main(argv)
+        assert exit_info.value.code == 2
+        assert "record_video" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------------------- TensorBoard
+def test_tensorboard_holds_standard_train_and_policy_tags(toy_run):
+    (event_file,) = (toy_run.root / "tb" / "rkhs-Toy-v0" / "RKHSActorCritic_1").glob("events.out.tfevents.*")
+    events = EventAccumulator(str(event_file), size_guidance={"scalars": 0, "images": 0, "histograms": 0})
+    events.Reload()
+    tags = events.Tags()
+    expected = {"rollout/ep_rew_mean", "time/fps", "eval/mean_reward", "train/n_centres", "train/sigma",
+                "train/step_size", "train/grad_rkhs_norm", "train/critic_r2"}
+    assert expected <= set(tags["scalars"])
+    assert tags["images"] == ["policy/mean_function"] and tags["histograms"] == ["policy/coef_norms"]
+
+    images = events.Images("policy/mean_function")
+    histograms = events.Histograms("policy/coef_norms")
+    assert [e.step for e in images] == [200, 400] and [h.step for h in histograms] == [200, 400]  # plot_interval=1
+    n_centres = {e.step: e.value for e in events.Scalars("train/n_centres")}
+    for histogram in histograms:
+        assert histogram.histogram_value.num == n_centres[histogram.step]  # one norm per centre
+
+    model = RKHSActorCritic.load(toy_run.model_path)
+    norms = plotting.coefficient_norms(model.policy.expansion.coefs)
+    assert histograms[-1].histogram_value.max == pytest.approx(norms.max())
+    assert histograms[-1].histogram_value.min == pytest.approx(norms.min())
+    logged = np.asarray(PILImage.open(io.BytesIO(images[-1].encoded_image_string)).convert("RGB"))
+    expected_image = plotting.policy_mean_image(model.policy, model._start_state)
+    assert logged.shape == expected_image.shape and logged.std() > 0
+    assert np.abs(logged.astype(int) - expected_image.astype(int)).mean() < 1.0  # the final policy's picture
+
+
+def test_policy_plots_need_a_tensorboard_output(tmp_path, monkeypatch):
+    references = []
+
+    def fake_image(policy: RKHSPolicy, reference: np.ndarray) -> np.ndarray:
+        references.append(reference)
+        return np.zeros((4, 4, 3), np.uint8)
+
+    monkeypatch.setattr(plotting, "policy_mean_image", fake_image)
+    RKHSActorCritic("RKHSPolicy", TOY, n_episodes=2, plot_interval=2, seed=0).learn(200)
+    assert references == []  # no TensorBoard output: nothing is drawn
+
+    RKHSActorCritic("RKHSPolicy", TOY, n_episodes=2, plot_interval=2, seed=0, tensorboard_log=str(tmp_path)).learn(200)
+    assert len(references) == 3  # 5 iterations of 40 steps: drawn at iterations 1, 3 and 5
+    assert all(np.array_equal(reference, [0.0]) for reference in references)  # Toy's start state s0 = 0
+
+
+@pytest.mark.parametrize("bad", [-1, 1.5, True, "10"])
+def test_plot_interval_validation(bad):
+    with pytest.raises(ValueError, match="plot_interval"):
+        RKHSActorCritic("RKHSPolicy", TOY, plot_interval=bad)
+
+
+@pytest.mark.parametrize("off", [None, 0])
+def test_plot_interval_can_be_disabled(off):
+    assert RKHSActorCritic("RKHSPolicy", TOY, plot_interval=off).plot_interval is None
+
+
+# ----------------------------------------------------------------------------- plotting
+def assert_rgb(image: np.ndarray) -> None:
+    assert image.ndim == 3 and image.shape[2] == 3 and image.dtype == np.uint8
+    assert image.shape[0] >= 100 and image.shape[1] >= 100
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 10  # a picture, not a flat fill
+
+
+def test_plot_1d_line():
+    centres = np.array([[-2.0], [1.0], [3.0]])
+    kwargs = dict(low=[-4.0], high=[4.0], centres=centres, action_low=np.array([-1.0]), action_high=np.array([1.0]))
+    rising = plotting.mean_function_image(lambda s: np.tanh(s), **kwargs)
+    falling = plotting.mean_function_image(lambda s: -np.tanh(s), **kwargs)
+    unmarked = plotting.mean_function_image(lambda s: np.tanh(s), **{**kwargs, "centres": np.zeros((0, 1))})
+    assert_rgb(rising)
+    assert not np.array_equal(rising, falling)  # the curve is drawn
+    assert not np.array_equal(rising, unmarked)  # the centres are marked
+
+
+def test_plot_2d_heatmap_one_panel_per_action():
+    one = plotting.mean_function_image(lambda s: s[:, :1], [-1.0, -1.0], [1.0, 1.0], np.zeros((2, 2)))
+    two = plotting.mean_function_image(lambda s: s, [-1.0, -1.0], [1.0, 1.0], np.zeros((2, 2)))
+    assert_rgb(one)
+    assert_rgb(two)
+    assert two.shape[1] > 1.5 * one.shape[1]  # a second panel for the second action dimension
+    flipped = plotting.mean_function_image(lambda s: -s[:, :1], [-1.0, -1.0], [1.0, 1.0], np.zeros((2, 2)))
+    assert not np.array_equal(one, flipped)
+
+
+def test_plot_13d_slice_through_the_reference_state():
+    """A quadcopter-shaped RKHSPolicy: the slice spans the dims the centres spread along and follows the reference."""
+    observation_space = spaces.Box(-np.ones(13, np.float32), np.ones(13, np.float32))
+    action_space = spaces.Box(-3 * np.ones(3, np.float32), 3 * np.ones(3, np.float32))
+    policy = RKHSPolicy(observation_space, action_space)
+    rng = np.random.default_rng(0)
+    centres = rng.uniform(-0.1, 0.1, (8, 13))
+    centres[:, [4, 9]] = rng.uniform(-1, 1, (8, 2))  # the centres spread along dims 4 and 9
+    policy.expansion = KernelExpansion(policy.kernel, centres, rng.normal(size=(8, 3)))
+    assert plotting.slice_dimensions(centres, policy.bandwidth) == (4, 9)
+    assert_rgb(plotting.policy_mean_image(policy, np.zeros(13)))
+
+    # without centres the slice is over dims (0, 1); moving the reference along held dim 5 changes only the heatmap
+    space = (observation_space.low, observation_space.high, np.zeros((0, 13)))
+    actions = {"action_low": -3 * np.ones(3), "action_high": 3 * np.ones(3)}
+    at_zero = plotting.mean_function_image(policy.mean, *space, reference=np.zeros(13), **actions)
+    shifted = np.zeros(13)
+    shifted[5] = 0.1
+    moved = plotting.mean_function_image(policy.mean, *space, reference=shifted, **actions)
+    assert_rgb(at_zero)
+    assert not np.array_equal(at_zero, moved)
+
+
+def test_plot_ranges_and_slice_fallback():
+    low, high = np.array([-1.0, -np.inf]), np.array([1.0, np.inf])
+    centres = np.array([[0.0, 2.0], [0.5, 5.0]])
+    lo, hi = plotting.plot_ranges(low, high, centres, reference=np.array([0.0, 1.0]), bandwidth=np.array([1.0, 0.5]))
+    np.testing.assert_allclose(lo, [-1.0, 0.0])  # bounded; data min 1 − 2 × 0.5
+    np.testing.assert_allclose(hi, [1.0, 6.0])  # bounded; data max 5 + 2 × 0.5
+    assert plotting.slice_dimensions(np.ones((1, 5))) == (0, 1)
+
+
+def test_coefficient_norms():
+    np.testing.assert_allclose(plotting.coefficient_norms(np.array([[3.0, 4.0], [0.0, -2.0]])), [5.0, 2.0])
+    with pytest.raises(ValueError, match="2-D"):
+        plotting.coefficient_norms(np.ones(3))
+
