@@ -345,3 +345,12 @@ def test_kmp_says_in_the_log_when_it_drops_dependent_columns(caplog):
     assert np.all(np.isfinite(result.coefs))
     assert result.dependent.size > 0
     assert any("dependent" in record.getMessage() for record in caplog.records)
+
+
+def test_hyperparameters_changed_on_load_are_checked_and_take_effect(algo, tmp_path):
+    model = trained(algo)
+    model.save(tmp_path / "model.zip")
+    loaded = algo.cls.load(tmp_path / "model.zip", step_size=0.05)
+    assert loaded.step_size_schedule is not None and loaded.step_size_schedule(1.0) == 0.05
+    with pytest.raises(ValueError, match="gamma must be in"):
+        algo.cls.load(tmp_path / "model.zip", gamma=2.0)

@@ -131,59 +131,25 @@ class BaseKernelActorCritic(BaseAlgorithm):
             seed=seed,
             supported_action_spaces=(spaces.Box,),
         )
-        check_in("sigma_mode", sigma_mode, SIGMA_MODES)
-        check_in("baseline", baseline, BASELINES)
-        check_in("critic", critic, CRITIC_METHODS)
-        check_in("gradient", gradient, GRADIENTS)
-        if not (0.0 < gamma <= 1.0):
-            raise ValueError(f"gamma must be in (0, 1], got {gamma}")
-        check_int("n_episodes", n_episodes, 1)
-        check_int("n_step_candidates", n_step_candidates, 1)
-        check_int("line_search_episodes", line_search_episodes, 1)
-        check_int("critic_max_centres", critic_max_centres, 1)
-        if not (0.0 <= min_ess_fraction <= 1.0):
-            raise ValueError(f"min_ess_fraction must be in [0, 1], got {min_ess_fraction}")
-        if not (0.0 < sigma_decay <= 1.0):
-            raise ValueError(f"sigma_decay must be in (0, 1], got {sigma_decay}")
-        if not (np.isfinite(sigma_min) and sigma_min > 0):
-            raise ValueError(f"sigma_min must be a positive fraction of the action half-range, got {sigma_min}")
-        if not (np.isfinite(sigma_lr) and sigma_lr >= 0):
-            raise ValueError(f"sigma_lr must be non-negative and finite, got {sigma_lr}")
-        if not (np.isfinite(critic_ridge) and critic_ridge > 0):
-            raise ValueError(f"critic_ridge must be positive and finite, got {critic_ridge}")
-        self.sigma_schedule = as_schedule(sigma_init, "sigma_init")
-        if sigma_mode != "schedule" and not isinstance(sigma_init, (int, float)):
-            raise ValueError(f"sigma_init must be a float unless sigma_mode='schedule', got {sigma_init!r}")
-        if not (self.sigma_schedule(1.0) > 0):
-            raise ValueError(f"sigma_init must be positive, got {self.sigma_schedule(1.0)}")
-        if isinstance(step_size, str) and step_size in STEP_SIZE_MODES:
-            self.step_size_schedule = None
-        else:
-            try:
-                self.step_size_schedule = as_schedule(step_size, "step_size")
-            except ValueError as exc:
-                raise ValueError(f"step_size must be one of {STEP_SIZE_MODES}, a float, a schedule or 'lin_X'; got {step_size!r}") from exc
-            if not self.step_size_schedule(1.0) >= 0:
-                raise ValueError(f"step_size must be non-negative, got {step_size!r}")
-
-        self.gamma = float(gamma)
-        self.n_episodes = int(n_episodes)
+        self.gamma = gamma
+        self.n_episodes = n_episodes
         self.step_size = step_size
-        self.n_step_candidates = int(n_step_candidates)
-        self.line_search_episodes = int(line_search_episodes)
+        self.n_step_candidates = n_step_candidates
+        self.line_search_episodes = line_search_episodes
         self.line_search_deterministic = bool(line_search_deterministic)
-        self.min_ess_fraction = float(min_ess_fraction)
+        self.min_ess_fraction = min_ess_fraction
         self.sigma_init = sigma_init
         self.sigma_mode = sigma_mode
-        self.sigma_decay = float(sigma_decay)
-        self.sigma_min = float(sigma_min)
-        self.sigma_lr = float(sigma_lr)
+        self.sigma_decay = sigma_decay
+        self.sigma_min = sigma_min
+        self.sigma_lr = sigma_lr
         self.baseline = baseline
         self.critic = critic
-        self.critic_ridge = float(critic_ridge)
-        self.critic_max_centres = int(critic_max_centres)
+        self.critic_ridge = critic_ridge
+        self.critic_max_centres = critic_max_centres
         self.gradient = gradient
         self.bootstrap_truncated = bool(bootstrap_truncated)
+        self._check_hyperparameters()
 
         self._rng: np.random.Generator | None = None
         self._value_centres: np.ndarray | None = None
@@ -195,6 +161,49 @@ class BaseKernelActorCritic(BaseAlgorithm):
             self._setup_model()
 
     # ================================================================= setup and persistence
+    def _check_hyperparameters(self) -> None:
+        """Validate the hyperparameters (ValueError naming the problem) and derive the schedules.
+
+        Called by ``__init__`` and again by ``_setup_model``, so that values changed on ``load``
+        (``load(path, step_size=0.1)``, rl-zoo's ``-i`` with ``-params``) are checked and take effect.
+        """
+        check_in("sigma_mode", self.sigma_mode, SIGMA_MODES)
+        check_in("baseline", self.baseline, BASELINES)
+        check_in("critic", self.critic, CRITIC_METHODS)
+        check_in("gradient", self.gradient, GRADIENTS)
+        if not (isinstance(self.gamma, (int, float)) and 0.0 < self.gamma <= 1.0):
+            raise ValueError(f"gamma must be in (0, 1], got {self.gamma}")
+        check_int("n_episodes", self.n_episodes, 1)
+        check_int("n_step_candidates", self.n_step_candidates, 1)
+        check_int("line_search_episodes", self.line_search_episodes, 1)
+        check_int("critic_max_centres", self.critic_max_centres, 1)
+        if not (0.0 <= self.min_ess_fraction <= 1.0):
+            raise ValueError(f"min_ess_fraction must be in [0, 1], got {self.min_ess_fraction}")
+        if not (0.0 < self.sigma_decay <= 1.0):
+            raise ValueError(f"sigma_decay must be in (0, 1], got {self.sigma_decay}")
+        if not (np.isfinite(self.sigma_min) and self.sigma_min > 0):
+            raise ValueError(f"sigma_min must be a positive fraction of the action half-range, got {self.sigma_min}")
+        if not (np.isfinite(self.sigma_lr) and self.sigma_lr >= 0):
+            raise ValueError(f"sigma_lr must be non-negative and finite, got {self.sigma_lr}")
+        if not (np.isfinite(self.critic_ridge) and self.critic_ridge > 0):
+            raise ValueError(f"critic_ridge must be positive and finite, got {self.critic_ridge}")
+        self.sigma_schedule = as_schedule(self.sigma_init, "sigma_init")
+        if self.sigma_mode != "schedule" and not isinstance(self.sigma_init, (int, float)):
+            raise ValueError(f"sigma_init must be a float unless sigma_mode='schedule', got {self.sigma_init!r}")
+        if not (self.sigma_schedule(1.0) > 0):
+            raise ValueError(f"sigma_init must be positive, got {self.sigma_schedule(1.0)}")
+        if isinstance(self.step_size, str) and self.step_size in STEP_SIZE_MODES:
+            self.step_size_schedule = None
+        else:
+            try:
+                self.step_size_schedule = as_schedule(self.step_size, "step_size")
+            except ValueError as exc:
+                raise ValueError(
+                    f"step_size must be one of {STEP_SIZE_MODES}, a float, a schedule or 'lin_X'; got {self.step_size!r}"
+                ) from exc
+            if not self.step_size_schedule(1.0) >= 0:
+                raise ValueError(f"step_size must be non-negative, got {self.step_size!r}")
+
     def _setup_model(self) -> None:
         allowed = tuple(self.policy_aliases.values()) or (BaseKernelPolicy,)
         if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, allowed)):
@@ -202,11 +211,13 @@ class BaseKernelActorCritic(BaseAlgorithm):
                 f"{type(self).__name__} needs a policy of type {[c.__name__ for c in allowed]}, got {self.policy_class!r}; "
                 "was this model saved by another algorithm?"
             )
+        self._check_hyperparameters()
         if self._rng is None:  # a fresh model (load restores the saved generator instead)
             self.set_random_seed(self.seed)
         sigma0 = self.sigma_schedule(1.0) if self.sigma_mode == "schedule" else float(self.sigma_init)
         self.policy = self.policy_class(
-            self.observation_space, self.action_space, sigma_init=sigma0, seed=self.seed, **self.policy_kwargs
+            self.observation_space, self.action_space, sigma_init=sigma0, seed=self.seed,
+            **self._policy_options(), **self.policy_kwargs,
         )
 
     def set_random_seed(self, seed: int | None = None) -> None:
@@ -282,6 +293,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
     # ================================================================= policy representation hooks
     # Every controller implements the abstract hooks; the defaults below serve the Gaussian
     # policies N(c + h(s), diag σ²), whose mean moves linearly along a direction.
+    def _policy_options(self) -> dict[str, Any]:
+        """Policy constructor arguments owned by the algorithm (e.g. a centre budget), passed besides ``policy_kwargs``."""
+        return {}
+
     def _prepare_policy(self, batch: EpisodeBatch) -> None:
         """Resolve anything the representation takes from the first batch (e.g. a bandwidth)."""
 
@@ -568,7 +583,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         total_timesteps: int,
         callback: MaybeCallback = None,
         log_interval: int = 1,
-        tb_log_name: str = "RKHSActorCritic",
+        tb_log_name: str | None = None,
         reset_num_timesteps: bool = True,
         progress_bar: bool = False,
     ) -> SelfBaseKernelActorCritic:
@@ -577,12 +592,13 @@ class BaseKernelActorCritic(BaseAlgorithm):
         :param total_timesteps: env steps to train for
         :param callback: callback(s) called at every env step
         :param log_interval: iterations between two log dumps
-        :param tb_log_name: name of the TensorBoard run
+        :param tb_log_name: name of the TensorBoard run (None: the algorithm's class name)
         :param reset_num_timesteps: whether to restart the step counter (False continues a run)
         :param progress_bar: show SB3's progress bar (tqdm and rich)
         :return: the trained model
         """
         iteration = 0
+        tb_log_name = type(self).__name__ if tb_log_name is None else tb_log_name
         total_timesteps, callback = self._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
         callback.on_training_start(locals(), globals())
         while self.num_timesteps < total_timesteps:

@@ -85,24 +85,13 @@ class RKHSActorCritic(BaseKernelActorCritic):
         device: th.device | str = "cpu",
         _init_setup_model: bool = True,
     ) -> None:
-        check_int("max_centres", max_centres, 1)
-        if grad_max_centres is None:
-            grad_max_centres = max(1, max_centres // 2)
-        check_int("grad_max_centres", grad_max_centres, 1)
-        check_int("kmp_max_points", kmp_max_points, 1)
-        check_int("kmp_max_candidates", kmp_max_candidates, 1)
-        if plot_interval not in (None, 0):
-            check_int("plot_interval", plot_interval, 1)
-        for name, value in (("tolerance", tolerance), ("grad_tolerance", grad_tolerance)):
-            if not (np.isfinite(value) and 0.0 <= value < 1.0):
-                raise ValueError(f"{name} is a relative KMP tolerance and must be in [0, 1), got {value}")
-        self.max_centres = int(max_centres)
-        self.tolerance = float(tolerance)
-        self.grad_max_centres = int(grad_max_centres)
-        self.grad_tolerance = float(grad_tolerance)
-        self.kmp_max_points = int(kmp_max_points)
-        self.kmp_max_candidates = int(kmp_max_candidates)
-        self.plot_interval = int(plot_interval) if plot_interval else None
+        self.max_centres = max_centres
+        self.tolerance = tolerance
+        self.grad_max_centres = grad_max_centres
+        self.grad_tolerance = grad_tolerance
+        self.kmp_max_points = kmp_max_points
+        self.kmp_max_candidates = kmp_max_candidates
+        self.plot_interval = plot_interval
         self._start_state: np.ndarray | None = None
         super().__init__(
             policy,
@@ -134,6 +123,25 @@ class RKHSActorCritic(BaseKernelActorCritic):
             _init_setup_model=_init_setup_model,
         )
 
+    def _check_hyperparameters(self) -> None:
+        super()._check_hyperparameters()
+        check_int("max_centres", self.max_centres, 1)
+        if self.grad_max_centres is not None:
+            check_int("grad_max_centres", self.grad_max_centres, 1)
+        check_int("kmp_max_points", self.kmp_max_points, 1)
+        check_int("kmp_max_candidates", self.kmp_max_candidates, 1)
+        if self.plot_interval not in (None, 0):
+            check_int("plot_interval", self.plot_interval, 1)
+        for name in ("tolerance", "grad_tolerance"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and np.isfinite(value) and 0.0 <= value < 1.0):
+                raise ValueError(f"{name} is a relative KMP tolerance and must be in [0, 1), got {value}")
+
+    @property
+    def gradient_budget(self) -> int:
+        """Centre budget of the sparsified gradient: ``grad_max_centres``, or half of ``max_centres``."""
+        return self.grad_max_centres if self.grad_max_centres is not None else max(1, self.max_centres // 2)
+
     # ----------------------------------------------------------------- representation hooks
     def _prepare_policy(self, batch: EpisodeBatch) -> None:
         self.policy.initialize(batch.observations)
@@ -163,7 +171,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
         """Eq. 12 as an expansion on the visited states, sparsified to ``grad_max_centres`` by KMP."""
         obs = batch.observations
         gradient = KernelExpansion(self.policy.kernel, obs, self._gaussian_coefficients(batch, weights))
-        return self._sparsify(obs, gradient(obs), obs, self.grad_max_centres, self.grad_tolerance)
+        return self._sparsify(obs, gradient(obs), obs, self.gradient_budget, self.grad_tolerance)
 
     def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
         return direction(observations)
@@ -182,7 +190,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
 
     def _log_representation(self) -> None:
         self.logger.record("train/h_rkhs_norm", self.policy.expansion.norm())
-        if not (self.plot_interval and (self._n_iterations - 1) % self.plot_interval == 0):
+        if not (self.plot_interval and (self._n_iterations - 1) % int(self.plot_interval) == 0):
             return
         if not any(isinstance(output, TensorBoardOutputFormat) for output in self.logger.output_formats):
             return
