@@ -26,6 +26,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.utils import safe_mean
+from threadpoolctl import threadpool_limits
 
 from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CriticFit, compatible_gram, fit_critic
 from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
@@ -73,6 +74,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
     :param gradient: ``"vanilla"`` (paper eq. 12, coefficients Â(z_t)Σ⁻¹(a_t − h(s_t))) or
         ``"natural"`` (the compatible critic's weights, the natural gradient; Kakade 2001)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated, not terminated
+    :param n_threads: BLAS threads used during ``learn`` (None: the library default). The default, 1,
+        is deliberate: the linear algebra here is small to medium sized, and several BLAS threads
+        competing with other processes on few cores (parallel runs, a sweep with one process per
+        core) are many times slower than one (measured on this project's 2-core machine: a 200×200
+        Cholesky took 0.7 s with two threads under load and 2 ms with one)
     :param policy_kwargs: keyword arguments of the policy (the representation: kernel, bandwidth, B, ...)
     :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``
     :param tensorboard_log: TensorBoard log folder
@@ -107,6 +113,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         critic_max_centres: int = 200,
         gradient: str = "vanilla",
         bootstrap_truncated: bool = True,
+        n_threads: int | None = 1,
         policy_kwargs: dict[str, Any] | None = None,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -149,6 +156,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.critic_max_centres = critic_max_centres
         self.gradient = gradient
         self.bootstrap_truncated = bool(bootstrap_truncated)
+        self.n_threads = n_threads
         self._check_hyperparameters()
 
         self._rng: np.random.Generator | None = None
@@ -185,6 +193,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
             raise ValueError(f"sigma_min must be a positive fraction of the action half-range, got {self.sigma_min}")
         if not (np.isfinite(self.sigma_lr) and self.sigma_lr >= 0):
             raise ValueError(f"sigma_lr must be non-negative and finite, got {self.sigma_lr}")
+        if self.n_threads is not None:
+            check_int("n_threads", self.n_threads, 1)
         if not (np.isfinite(self.critic_ridge) and self.critic_ridge > 0):
             raise ValueError(f"critic_ridge must be positive and finite, got {self.critic_ridge}")
         self.sigma_schedule = as_schedule(self.sigma_init, "sigma_init")
@@ -597,6 +607,19 @@ class BaseKernelActorCritic(BaseAlgorithm):
         :param progress_bar: show SB3's progress bar (tqdm and rich)
         :return: the trained model
         """
+        with threadpool_limits(limits=self.n_threads):
+            return self._learn(total_timesteps, callback, log_interval, tb_log_name, reset_num_timesteps, progress_bar)
+
+    def _learn(
+        self: SelfBaseKernelActorCritic,
+        total_timesteps: int,
+        callback: MaybeCallback,
+        log_interval: int,
+        tb_log_name: str | None,
+        reset_num_timesteps: bool,
+        progress_bar: bool,
+    ) -> SelfBaseKernelActorCritic:
+        """The training loop of :meth:`learn`, which sets the BLAS thread limit around it."""
         iteration = 0
         tb_log_name = type(self).__name__ if tb_log_name is None else tb_log_name
         total_timesteps, callback = self._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
