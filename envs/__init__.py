@@ -25,6 +25,14 @@ REFERENCE_OPTIMA = {
 }
 
 
+#: The optima that SPEC.md §3 quotes (coarser grids; kept for comparison with the DP figures above).
+SPEC_OPTIMA = {
+    "rkhs/Toy-v0": {"undiscounted": 16.96, "discounted": 15.25},
+    "rkhs/MountainCar-v0": {"discounted": 9.4},
+    "rkhs/PendulumSwingup-v0": {"undiscounted": 370.0, "discounted": 72.0},
+}
+
+
 def register_envs() -> None:
     """Register every ``rkhs/*`` id with Gymnasium (idempotent)."""
     for env_id, (entry_point, horizon) in ENV_SPECS.items():
@@ -34,4 +42,4 @@ def register_envs() -> None:
 
 register_envs()
 
-__all__ = ["ENV_SPECS", "REFERENCE_OPTIMA", "register_envs"]
+__all__ = ["ENV_SPECS", "REFERENCE_OPTIMA", "SPEC_OPTIMA", "register_envs"]

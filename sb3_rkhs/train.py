@@ -13,7 +13,7 @@ import gymnasium as gym
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 
-from envs import REFERENCE_OPTIMA
+from envs import REFERENCE_OPTIMA, SPEC_OPTIMA
 from sb3_rkhs import RKHSActorCritic
 
 
@@ -48,7 +48,10 @@ def main(argv: list[str] | None = None) -> None:
     line = f"Evaluated mean return (deterministic, {args.eval_episodes} episodes): {mean:.3f} ± {std:.3f}"
     optimum = REFERENCE_OPTIMA.get(args.env, {}).get("undiscounted")
     if optimum is not None:
-        line += f"; optimum {optimum:.2f}; ratio {mean / optimum:.1%}"
+        line += f"\nOptimum {optimum:.2f} (fine-grid DP, benchmarks/optimum_dp.py): ratio {mean / optimum:.1%}"
+        spec = SPEC_OPTIMA.get(args.env, {}).get("undiscounted")
+        if spec is not None:
+            line += f"; SPEC §3 quotes {spec:.2f}: ratio {mean / spec:.1%}"
     print(line)
 
 
