@@ -43,7 +43,7 @@ def sample_rkhs_ac_params(
     """
     sampled = {
         "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
-        "sigma_init": trial.suggest_float("sigma_init", 0.05, 1.0, log=True),
+        "sigma_init": trial.suggest_float("sigma_init", 0.05, 3.0, log=True),
         "one_minus_sigma_decay": trial.suggest_float("one_minus_sigma_decay", 1e-3, 0.2, log=True),
         "n_episodes": trial.suggest_categorical("n_episodes", [2, 5, 10, 20, 40]),
         "max_centres": trial.suggest_categorical("max_centres", [10, 20, 50, 100, 200]),
