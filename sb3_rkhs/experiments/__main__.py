@@ -1,0 +1,137 @@
+"""Command line of the sweep runner.
+
+    python -m sb3_rkhs.experiments paper --envs toy,mountaincar --seeds 10
+    python -m sb3_rkhs.experiments paper --envs toy --seeds 2 --algos rkhs_ac,ppo,sac --timesteps 2000
+    python -m sb3_rkhs.experiments paper --envs pendulum --seeds 5 --engine ray --address auto
+    python -m sb3_rkhs.experiments budget --budgets 2,5,10,20 --seeds 10
+    python -m sb3_rkhs.experiments report --results results
+
+``paper`` runs algorithms × envs × seeds 0..N-1 (Figures 1-4), ``budget`` the controllers on Toy
+with each centre budget (Figure 5), and ``report`` writes ``<results>/report.md`` and the PNGs under
+``<results>/figures/`` from whatever has finished. Rerunning a sweep skips its finished runs and
+retries the failed ones. Each algorithm's config and its origin are printed before the runs start.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+from sb3_rkhs.experiments.configs import (
+    ALL_ALGOS,
+    CENTRE_PARAMETER,
+    CONTROLLERS,
+    ENVS,
+    default_config_dir,
+    resolve_algos,
+    resolve_env,
+)
+from sb3_rkhs.experiments.grid import Job, budget_grid, paper_grid
+from sb3_rkhs.experiments.report import write_report
+from sb3_rkhs.experiments.runner import ENGINES, run_sweep
+
+
+def _names(text: str) -> list[str]:
+    names = [part.strip() for part in text.split(",") if part.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("expected a comma-separated list")
+    return names
+
+
+def _integers(text: str) -> list[int]:
+    try:
+        return [int(part) for part in _names(text)]
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integers, got {text!r}") from exc
+
+
+def _add_sweep_options(parser: argparse.ArgumentParser, default_algos: tuple[str, ...]) -> None:
+    parser.add_argument("--seeds", type=int, default=10, help="number of seeds: runs use seeds 0..N-1 (default 10)")
+    parser.add_argument(
+        "--algos", type=_names, default=list(default_algos),
+        help=f"comma-separated algorithm keys (default {','.join(default_algos)})",
+    )
+    parser.add_argument(
+        "--timesteps", type=int, default=None,
+        help="env-step budget of every run (default: each env's n_timesteps in zoo_configs/rkhs_ac.yml)",
+    )
+    parser.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
+    parser.add_argument("--engine", choices=ENGINES, default="process", help="process pool or Ray tasks")
+    parser.add_argument("--address", default=None, help="Ray cluster address to join (default: start Ray locally)")
+    parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: one per core)")
+    parser.add_argument("--eval-every", type=int, default=None, help="env steps between evaluations (default budget/50)")
+    parser.add_argument("--eval-episodes", type=int, default=10, help="evaluation episodes per point (default 10)")
+    parser.add_argument("--configs", type=Path, default=None, help="zoo config folder (default the repository's zoo_configs)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the three subcommands."""
+    parser = argparse.ArgumentParser(
+        prog="python -m sb3_rkhs.experiments", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    commands = parser.add_subparsers(dest="command", required=True)
+    paper = commands.add_parser("paper", help="algorithms × envs × seeds (Figures 1-4)")
+    paper.add_argument(
+        "--envs", type=_names, default=list(ENVS),
+        help=f"comma-separated envs: {', '.join(ENVS)} or their rkhs/* ids (default all four)",
+    )
+    _add_sweep_options(paper, ALL_ALGOS)
+    budget = commands.add_parser("budget", help="the controllers with each centre budget on Toy (Figure 5)")
+    budget.add_argument("--budgets", type=_integers, default=[2, 5, 10, 20], help="comma-separated centre budgets")
+    budget.add_argument("--env", default="toy", help="the env (default toy, as in the paper)")
+    _add_sweep_options(budget, CONTROLLERS)
+    report = commands.add_parser("report", help="figures and the markdown table from a results folder")
+    report.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
+    return parser
+
+
+def _describe(jobs: list[Job]) -> None:
+    seen = {}
+    for job in jobs:
+        seen.setdefault((job.algo, job.env_id, job.budget), job)
+    for (algo, env_id, budget), job in seen.items():
+        centres = "" if budget is None else f", {CENTRE_PARAMETER[algo]}={budget}"
+        print(f"  {algo} on {env_id}{centres}: {job.timesteps:,} env steps, eval every {job.eval_every:,}; config {job.source}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run a subcommand.
+
+    :param argv: command-line arguments (defaults to ``sys.argv[1:]``)
+    :return: the exit status (1 if any run failed)
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "report":
+            print(write_report(args.results))
+            return 0
+        algos, skipped = resolve_algos(args.algos)
+        for message in skipped:
+            print(message)
+        if not algos:
+            parser.error("no algorithm left to run")
+        config_dir = args.configs if args.configs is not None else default_config_dir()
+        if not config_dir.is_dir():
+            raise ValueError(f"config folder {config_dir} does not exist; pass --configs")
+        common = dict(timesteps=args.timesteps, eval_every=args.eval_every, eval_episodes=args.eval_episodes)
+        if args.command == "paper":
+            envs = list(dict.fromkeys(resolve_env(name) for name in args.envs))
+            jobs = paper_grid(envs, algos, args.seeds, config_dir, **common)
+        else:
+            jobs = budget_grid(args.budgets, algos, args.seeds, config_dir, resolve_env(args.env), **common)
+    except ValueError as exc:
+        parser.error(str(exc))
+    print(f"{len(jobs)} runs: {', '.join(algos)} × seeds 0..{args.seeds - 1}")
+    _describe(jobs)
+    try:
+        summary = run_sweep(jobs, args.results, args.engine, args.workers, args.address)
+    except (ValueError, RuntimeError) as exc:
+        parser.error(str(exc))
+    if summary.failures:
+        print(f"failed: {', '.join(summary.failures)} (tracebacks in their .json; rerun the same command to retry them)")
+    print(f"report: python -m sb3_rkhs.experiments report --results {args.results}")
+    return 1 if summary.failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,369 @@
+"""Names, zoo config entries and model construction for the sweep runner.
+
+A run trains one rl-zoo config entry with a fixed seed and env-step budget. The entry is read as
+rl_zoo3 reads it (``yaml.safe_load``; ``n_timesteps``, ``n_envs``, ``normalize``, ``env_kwargs``,
+``env_wrapper``, ``callback`` and the schedule strings handled by rl_zoo3's own helpers), except
+that the Python-expression strings (``policy_kwargs``, a ``normalize`` dict, ...) are parsed by
+:func:`parse_python_kwargs`, which accepts only a ``dict(...)`` call or a dict display of literal
+values (plus ``nn.<Name>`` torch modules), instead of the zoo's bare ``eval``.
+
+Where each algorithm's entry comes from (:func:`resolve_config`):
+
+- ``zoo_configs/<algo>.yml`` when it has an entry for the env;
+- the package's comparators without one: the ``rkhs_ac`` entry with the comparator's policy and
+  centre-budget name (the paper's fairness: the same kernel, budget, episodes and line search);
+- PPO and SAC without one: rl_zoo3's tuned entry for the most similar task
+  (:data:`ZOO_SIMILAR_TASK`), else SB3's defaults.
+
+Every algorithm gets the same env-step budget on an env: ``--timesteps`` or the ``rkhs_ac`` entry's
+``n_timesteps``.
+"""
+
+import ast
+import copy
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import yaml
+from stable_baselines3.common.base_class import BaseAlgorithm
+
+#: short name -> Gymnasium id of the paper's four tasks
+ENVS: dict[str, str] = {
+    "toy": "rkhs/Toy-v0",
+    "mountaincar": "rkhs/MountainCar-v0",
+    "pendulum": "rkhs/PendulumSwingup-v0",
+    "quadcopter": "rkhs/Quadcopter-v0",
+}
+
+#: the paper's five controllers, in its order
+CONTROLLERS: tuple[str, ...] = ("rkhs_ac", "para", "nat", "parac", "rkhs1")
+
+#: SB3 algorithms raced against the controllers
+BASELINES: tuple[str, ...] = ("ppo", "sac")
+
+#: every algorithm key the runner knows
+ALL_ALGOS: tuple[str, ...] = CONTROLLERS + BASELINES
+
+#: constructor argument holding each controller's centre budget (Figure 5 sweeps it)
+CENTRE_PARAMETER: dict[str, str] = {
+    "rkhs_ac": "max_centres",
+    "rkhs1": "max_centres",
+    "para": "n_centres",
+    "nat": "n_centres",
+    "parac": "n_centres",
+}
+
+#: env -> rl_zoo3 hyperparameter entry of the most similar task, used for PPO and SAC
+ZOO_SIMILAR_TASK: dict[str, str] = {
+    "rkhs/MountainCar-v0": "MountainCarContinuous-v0",
+    "rkhs/PendulumSwingup-v0": "Pendulum-v1",
+}
+
+#: the reference algorithm whose config entry sets each env's env-step budget
+BUDGET_ALGO = "rkhs_ac"
+
+#: zoo keys the runner does not support (it raises instead of silently ignoring them)
+UNSUPPORTED_KEYS = ("frame_stack", "vec_env_wrapper", "noise_type", "noise_std", "replay_buffer_class")
+
+
+def default_config_dir() -> Path:
+    """The repository's ``zoo_configs`` folder (beside the package), else ``./zoo_configs``."""
+    beside = Path(__file__).resolve().parents[2] / "zoo_configs"
+    return beside if beside.is_dir() else Path("zoo_configs")
+
+
+def display_path(path: Path) -> str:
+    """``path`` relative to the working directory when it is below it, else as it is.
+
+    :param path: a file
+    """
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
+def resolve_env(name: str) -> str:
+    """Gymnasium id of a short name (``toy``) or of a full id (``rkhs/Toy-v0``).
+
+    :param name: the name given on the command line
+    """
+    if name in ENVS:
+        return ENVS[name]
+    if name in ENVS.values():
+        return name
+    valid = ", ".join(f"{short} ({env_id})" for short, env_id in ENVS.items())
+    raise ValueError(f"unknown env {name!r}; valid: {valid}")
+
+
+def short_name(env_id: str) -> str:
+    """Short name of an env id (the id itself, made path-safe, if it is not one of the four).
+
+    :param env_id: Gymnasium id
+    """
+    for short, full in ENVS.items():
+        if full == env_id:
+            return short
+    return env_id.replace("/", "_")
+
+
+def algorithm_classes() -> dict[str, type[BaseAlgorithm]]:
+    """Every algorithm available now: ``sb3_rkhs.ALGOS`` plus SB3's PPO and SAC."""
+    from stable_baselines3 import PPO, SAC
+
+    import sb3_rkhs
+
+    return {**sb3_rkhs.ALGOS, "ppo": PPO, "sac": SAC}
+
+
+def algorithm_class(algo: str) -> type[BaseAlgorithm]:
+    """The class of an algorithm key.
+
+    :param algo: a key of :func:`algorithm_classes`
+    """
+    available = algorithm_classes()
+    if algo not in available:
+        raise ValueError(f"unknown algorithm {algo!r}; available: {', '.join(available)}")
+    return available[algo]
+
+
+def resolve_algos(names: list[str]) -> tuple[list[str], list[str]]:
+    """Check algorithm names; split off the paper's controllers that ``sb3_rkhs.ALGOS`` lacks.
+
+    :param names: algorithm keys (repeats are dropped)
+    :return: the available keys, and one message per skipped key
+    """
+    names = list(dict.fromkeys(names))
+    available = algorithm_classes()
+    unknown = [name for name in names if name not in ALL_ALGOS and name not in available]
+    if unknown:
+        raise ValueError(f"unknown algorithm(s) {unknown}; valid: {', '.join(dict.fromkeys([*ALL_ALGOS, *available]))}")
+    keep = [name for name in names if name in available]
+    skipped = [f"skipping {name}: not in sb3_rkhs.ALGOS yet" for name in names if name not in available]
+    return keep, skipped
+
+
+def parse_python_kwargs(text: str) -> dict[str, Any]:
+    """Parse a zoo Python-expression string such as ``"dict(net_arch=[64, 64], log_std_init=-3)"``.
+
+    Accepted: a ``dict(key=value, ...)`` call or a ``{...}`` display whose values are Python
+    literals (numbers, strings, booleans, None, lists, tuples, dicts), nested ``dict(...)`` calls
+    of such values, or ``nn.<Name>`` /
+    ``th.nn.<Name>`` / ``torch.nn.<Name>`` (a torch module class, e.g. an activation). Nothing is
+    evaluated: anything else raises a ValueError.
+
+    :param text: the expression
+    """
+    try:
+        tree = ast.parse(text.strip(), mode="eval").body
+    except SyntaxError as exc:
+        raise ValueError(f"cannot parse {text!r}: {exc.msg}") from exc
+    if isinstance(tree, (ast.Call, ast.Dict)):
+        value = _literal(tree, text)
+        if isinstance(value, dict) and all(isinstance(key, str) for key in value):
+            return value
+    raise ValueError(f"expected dict(key=value, ...) or a dict of literals with string keys, got {text!r}")
+
+
+def _literal(node: ast.expr, text: str) -> Any:
+    """Value of a literal node, a ``dict(key=value, ...)`` call of such values, or the torch.nn
+    class an ``nn.<Name>`` attribute names."""
+    if isinstance(node, ast.Call):
+        if not (isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args):
+            raise ValueError(f"{text!r}: {ast.unparse(node)} is a call; only dict(key=value, ...) is accepted")
+        if any(keyword.arg is None for keyword in node.keywords):
+            raise ValueError(f"{text!r}: ** unpacking is not supported")
+        return {keyword.arg: _literal(keyword.value, text) for keyword in node.keywords}
+    if isinstance(node, ast.Attribute):
+        dotted = ast.unparse(node)
+        prefix, _, name = dotted.rpartition(".")
+        if prefix in ("nn", "th.nn", "torch.nn"):
+            import torch.nn
+
+            module = getattr(torch.nn, name, None)
+            if isinstance(module, type):
+                return module
+        raise ValueError(f"{text!r}: {dotted} is neither a literal nor a torch.nn class")
+    if isinstance(node, (ast.List, ast.Tuple)):
+        items = [_literal(item, text) for item in node.elts]
+        return items if isinstance(node, ast.List) else tuple(items)
+    if isinstance(node, ast.Dict):
+        if any(key is None for key in node.keys):
+            raise ValueError(f"{text!r}: ** unpacking is not supported")
+        return {_literal(key, text): _literal(value, text) for key, value in zip(node.keys, node.values)}
+    try:
+        return ast.literal_eval(node)
+    except ValueError as exc:
+        raise ValueError(f"{text!r}: {ast.unparse(node)} is not a literal") from exc
+
+
+def load_entries(path: Path) -> dict[str, dict[str, Any]]:
+    """The entries of a zoo YAML file (env id -> hyperparameters), ``{}`` when the file does not exist.
+
+    :param path: the YAML file
+    """
+    if not path.is_file():
+        return {}
+    with open(path) as f:
+        entries = yaml.safe_load(f) or {}
+    if not isinstance(entries, dict):
+        raise ValueError(f"{path}: expected a mapping of env ids to hyperparameters")
+    return entries
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """The hyperparameters of one algorithm on one env, and where they came from.
+
+    :param algo: algorithm key
+    :param env_id: Gymnasium id
+    :param hyperparams: the zoo entry (``n_timesteps`` set to the budget), as plain YAML values
+    :param source: a human-readable origin of ``hyperparams``
+    """
+
+    algo: str
+    env_id: str
+    hyperparams: dict[str, Any]
+    source: str
+
+
+def env_budget(env_id: str, config_dir: Path) -> int:
+    """The env-step budget of an env: the ``n_timesteps`` of its ``rkhs_ac`` entry.
+
+    :param env_id: Gymnasium id
+    :param config_dir: the zoo config folder
+    """
+    path = config_dir / f"{BUDGET_ALGO}.yml"
+    entries = load_entries(path)
+    if env_id not in entries:
+        raise ValueError(f"{path} has no entry for {env_id} to take the env-step budget from; pass --timesteps")
+    return int(float(entries[env_id]["n_timesteps"]))
+
+
+def resolve_config(
+    algo: str,
+    env_id: str,
+    config_dir: Path,
+    timesteps: int | None = None,
+    overrides: dict[str, Any] | None = None,
+) -> RunConfig:
+    """The config entry of ``algo`` on ``env_id`` (see the module docstring for the order of sources).
+
+    :param algo: algorithm key
+    :param env_id: Gymnasium id
+    :param config_dir: the zoo config folder (``zoo_configs``)
+    :param timesteps: env-step budget (None: the env's budget from the ``rkhs_ac`` entry)
+    :param overrides: hyperparameters replacing the entry's (e.g. the centre budget)
+    """
+    budget = int(timesteps) if timesteps is not None else env_budget(env_id, config_dir)
+    own_path = config_dir / f"{algo}.yml"
+    own = load_entries(own_path)
+    if env_id in own:
+        hyperparams, source = copy.deepcopy(own[env_id]), f"{display_path(own_path)}[{env_id}]"
+    elif algo in CONTROLLERS:
+        reference_path = config_dir / f"{BUDGET_ALGO}.yml"
+        reference = load_entries(reference_path)
+        if env_id not in reference:
+            raise ValueError(f"no config for {algo} on {env_id}: neither {own_path} nor {reference_path} has an entry")
+        hyperparams = copy.deepcopy(reference[env_id])
+        cls = algorithm_class(algo)
+        hyperparams["policy"] = next(iter(cls.policy_aliases))
+        centre_key = CENTRE_PARAMETER[algo]
+        if "max_centres" in hyperparams and centre_key != "max_centres":
+            hyperparams[centre_key] = hyperparams.pop("max_centres")
+        source = f"{display_path(reference_path)}[{env_id}] with policy {hyperparams['policy']} (no {own_path.name} entry)"
+    else:
+        hyperparams, source = _zoo_baseline_entry(algo, env_id)
+    hyperparams["n_timesteps"] = budget
+    if overrides:
+        hyperparams.update(overrides)
+        source += f", overriding {overrides}"
+    return RunConfig(algo, env_id, hyperparams, source)
+
+
+def _zoo_baseline_entry(algo: str, env_id: str) -> tuple[dict[str, Any], str]:
+    """rl_zoo3's own entry for the most similar task, else SB3's defaults (``MlpPolicy``)."""
+    import rl_zoo3
+
+    similar = ZOO_SIMILAR_TASK.get(env_id)
+    path = Path(rl_zoo3.__file__).parent / "hyperparams" / f"{algo}.yml"
+    entries = load_entries(path)
+    if similar is not None and similar in entries:
+        return copy.deepcopy(entries[similar]), f"rl_zoo3 hyperparams/{algo}.yml[{similar}] (tuned for a similar task)"
+    return {"policy": "MlpPolicy"}, "SB3 defaults (rl_zoo3 has no similar task)"
+
+
+@dataclass
+class BuiltModel:
+    """A model ready to learn and what its evaluation env needs.
+
+    :param model: the constructed model (its training env attached)
+    :param n_timesteps: env-step budget
+    :param env_kwargs: keyword arguments of the env
+    :param wrapper: the entry's ``env_wrapper`` (None: none)
+    :param callbacks: the entry's ``callback`` instances
+    """
+
+    model: BaseAlgorithm
+    n_timesteps: int
+    env_kwargs: dict[str, Any]
+    wrapper: Callable[[gym.Env], gym.Env] | None
+    callbacks: list[Any]
+
+
+def build_model(config: RunConfig, seed: int) -> BuiltModel:
+    """Construct the model of a config entry with a fixed seed, as rl_zoo3's ExperimentManager would.
+
+    :param config: the entry
+    :param seed: seed of the model and of the training envs
+    """
+    from rl_zoo3.exp_manager import ExperimentManager
+    from rl_zoo3.utils import get_callback_list, get_class_by_name, get_wrapper_class
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    hyperparams = copy.deepcopy(config.hyperparams)
+    unsupported = sorted(set(UNSUPPORTED_KEYS) & set(hyperparams))
+    if unsupported:
+        raise ValueError(f"{config.source}: the sweep runner does not support the zoo keys {unsupported}")
+    if "n_timesteps" not in hyperparams:
+        raise ValueError(f"{config.source}: n_timesteps is required")
+    n_timesteps = int(float(hyperparams.pop("n_timesteps")))
+    n_envs = int(hyperparams.pop("n_envs", 1))
+    env_kwargs = _as_kwargs(hyperparams.pop("env_kwargs", None) or {})
+    normalize = hyperparams.pop("normalize", False)
+    hyperparams.pop("monitor_kwargs", None)  # the runner records its own curves
+    wrapper = get_wrapper_class(hyperparams)
+    hyperparams.pop("env_wrapper", None)
+    callbacks = get_callback_list(hyperparams)
+    hyperparams.pop("callback", None)
+    hyperparams = ExperimentManager._preprocess_schedules(hyperparams)
+    if isinstance(hyperparams.get("train_freq"), list):
+        hyperparams["train_freq"] = tuple(hyperparams["train_freq"])
+    for key in ("policy_kwargs", "replay_buffer_kwargs"):
+        if key in hyperparams:
+            hyperparams[key] = _as_kwargs(hyperparams[key])
+    if isinstance(hyperparams.get("policy"), str) and "." in hyperparams["policy"]:
+        hyperparams["policy"] = get_class_by_name(hyperparams["policy"])
+
+    env = make_vec_env(config.env_id, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs, wrapper_class=wrapper)
+    if normalize:
+        normalize_kwargs = {} if normalize is True else _as_kwargs(normalize)
+        if "gamma" in hyperparams:
+            normalize_kwargs["gamma"] = hyperparams["gamma"]
+        env = VecNormalize(env, **normalize_kwargs)
+    cls = algorithm_class(config.algo)
+    model = cls(env=env, seed=seed, verbose=0, device="cpu", **hyperparams)
+    return BuiltModel(model, n_timesteps, env_kwargs, wrapper, callbacks)
+
+
+def _as_kwargs(value: Any) -> dict[str, Any]:
+    """A dict from a YAML mapping or a zoo Python-expression string."""
+    if isinstance(value, str):
+        return parse_python_kwargs(value)
+    if isinstance(value, dict):
+        return dict(value)
+    raise ValueError(f"expected a mapping or a dict(...) string, got {value!r}")
