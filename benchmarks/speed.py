@@ -2,6 +2,7 @@
 
 Prints four figures and their targets:
 1. ``predict`` latency for one observation: RKHSActorCritic with 100 centres vs PPO's MlpPolicy (≤ 0.3×);
+   PPO is timed with torch's default thread count and with one thread, and its faster figure is used;
 2. training throughput in env steps per second, updates included, on Toy and Pendulum swing-up,
    vs PPO with default settings (≥ 1×);
 3. KMP cost as the number of points grows (N = 1k, 4k, 16k; 100 centres; m = 3): time(4N)/time(N) ≤ 5;
@@ -15,6 +16,7 @@ import time
 
 import gymnasium as gym
 import numpy as np
+import torch as th
 from stable_baselines3 import PPO
 
 from sb3_rkhs import RKHSActorCritic
@@ -46,19 +48,31 @@ def predict_latency() -> tuple[float, float]:
     policy.expansion = KernelExpansion(policy.kernel, centres, rng.normal(size=(100, 3)))
     ppo = PPO("MlpPolicy", env, seed=0, device="cpu")
     t_rkhs = best_time(lambda: rkhs.predict(obs, deterministic=True), 5, 2000)
-    t_ppo = best_time(lambda: ppo.predict(obs, deterministic=True), 5, 2000)
+    default_threads = th.get_num_threads()
+    t_ppo = np.inf
+    for threads in sorted({default_threads, 1}):
+        th.set_num_threads(threads)
+        t_ppo = min(t_ppo, best_time(lambda: ppo.predict(obs, deterministic=True), 5, 2000))
+    th.set_num_threads(default_threads)
     return t_rkhs, t_ppo
 
 
 def throughput(env_id: str, timesteps: int) -> tuple[float, float]:
+    """Env steps per second of RKHSActorCritic and of the faster of PPO with torch's default thread
+    count and PPO with one torch thread (so that PPO is not handicapped by thread oversubscription)."""
     rkhs = RKHSActorCritic("RKHSPolicy", env_id, seed=0)
     start = time.perf_counter()
     rkhs.learn(timesteps)
     f_rkhs = rkhs.num_timesteps / (time.perf_counter() - start)
-    ppo = PPO("MlpPolicy", env_id, seed=0, device="cpu")
-    start = time.perf_counter()
-    ppo.learn(timesteps)
-    f_ppo = ppo.num_timesteps / (time.perf_counter() - start)
+    default_threads = th.get_num_threads()
+    f_ppo = 0.0
+    for threads in sorted({default_threads, 1}):
+        th.set_num_threads(threads)
+        ppo = PPO("MlpPolicy", env_id, seed=0, device="cpu")
+        start = time.perf_counter()
+        ppo.learn(timesteps)
+        f_ppo = max(f_ppo, ppo.num_timesteps / (time.perf_counter() - start))
+    th.set_num_threads(default_threads)
     return f_rkhs, f_ppo
 
 

@@ -4,11 +4,36 @@ Importing the package registers the ``rkhs/*`` environments (see :mod:`envs`).
 """
 
 import envs  # noqa: F401  (registers rkhs/Toy-v0, rkhs/MountainCar-v0, rkhs/PendulumSwingup-v0, rkhs/Quadcopter-v0)
+from sb3_rkhs.comparators import (
+    ExpFamilyPolicy,
+    ExpFamilyRKHSActorCritic,
+    NaturalActorCritic,
+    ParametricActorCritic,
+    ParametricCentresActorCritic,
+    ParametricPolicy,
+)
 from sb3_rkhs.rkhs_ac import RKHSActorCritic, RKHSPolicy
 
 __version__ = "0.1.0"
 
 #: every controller of the package by its rl-zoo key (the zoo entry points register these)
-ALGOS = {"rkhs_ac": RKHSActorCritic}
+ALGOS = {
+    "rkhs_ac": RKHSActorCritic,
+    "para": ParametricActorCritic,
+    "nat": NaturalActorCritic,
+    "parac": ParametricCentresActorCritic,
+    "rkhs1": ExpFamilyRKHSActorCritic,
+}
 
-__all__ = ["ALGOS", "RKHSActorCritic", "RKHSPolicy", "__version__"]
+__all__ = [
+    "ALGOS",
+    "ExpFamilyPolicy",
+    "ExpFamilyRKHSActorCritic",
+    "NaturalActorCritic",
+    "ParametricActorCritic",
+    "ParametricCentresActorCritic",
+    "ParametricPolicy",
+    "RKHSActorCritic",
+    "RKHSPolicy",
+    "__version__",
+]

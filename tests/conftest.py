@@ -10,7 +10,13 @@ from typing import Any
 import pytest
 
 import sb3_rkhs  # noqa: F401  (registers the envs)
-from sb3_rkhs import RKHSActorCritic
+from sb3_rkhs import (
+    ExpFamilyRKHSActorCritic,
+    NaturalActorCritic,
+    ParametricActorCritic,
+    ParametricCentresActorCritic,
+    RKHSActorCritic,
+)
 
 TOY = "rkhs/Toy-v0"
 H_TOY = 20
@@ -18,6 +24,10 @@ H_TOY = 20
 #: (id, algorithm class, policy name, small-run keyword arguments)
 ALGORITHM_SPECS: list[tuple[str, type, str, dict[str, Any]]] = [
     ("rkhs_ac", RKHSActorCritic, "RKHSPolicy", {}),
+    ("para", ParametricActorCritic, "ParametricPolicy", {"n_centres": 10}),
+    ("nat", NaturalActorCritic, "ParametricPolicy", {"n_centres": 10}),
+    ("parac", ParametricCentresActorCritic, "ParametricPolicy", {"n_centres": 10}),
+    ("rkhs1", ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"max_centres": 10, "action_grid": 11}),
 ]
 
 

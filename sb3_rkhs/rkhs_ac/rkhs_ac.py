@@ -92,7 +92,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
         self.grad_tolerance = grad_tolerance
         self.kmp_max_points = kmp_max_points
         self.kmp_max_candidates = kmp_max_candidates
-        self.plot_interval = plot_interval
+        self.plot_interval = plot_interval if plot_interval else None
         self._start_state: np.ndarray | None = None
         super().__init__(
             policy,

@@ -1,0 +1,138 @@
+"""Kernel bandwidth options shared by every kernel policy (RKHS, parametric and exponential-family).
+
+A policy's ``bandwidth`` is a positive float, a per-dimension array, ``"range"`` (a tenth of each
+bounded dimension's range; unbounded dimensions take the median heuristic on the first batch) or
+``"auto"`` (the per-dimension median heuristic on the first batch). ``bandwidth_scale`` multiplies
+the ``"range"`` and ``"auto"`` bandwidths. Every controller resolves its state kernel through
+:func:`resolve_bandwidth`, so the same options give the same kernel in each (the paper's fairness
+condition "the same kernels").
+"""
+
+import numpy as np
+
+from sb3_rkhs.kernels import KERNELS, ScalarKernel, median_bandwidth, validate_bandwidth
+
+#: a tenth of each dimension's range is the "range" bandwidth before ``bandwidth_scale``
+RANGE_FRACTION = 0.1
+BANDWIDTH_MODES = ("range", "auto")
+
+
+def check_bandwidth_options(kernel: str, bandwidth: float | np.ndarray | str, bandwidth_scale: float) -> None:
+    """Raise a ValueError unless the kernel name, the bandwidth spec and its scale are valid.
+
+    :param kernel: a name in :data:`sb3_rkhs.kernels.KERNELS`
+    :param bandwidth: a positive float, an array, ``"range"`` or ``"auto"`` (arrays are checked on resolution)
+    :param bandwidth_scale: positive factor of the ``"range"`` and ``"auto"`` bandwidths
+    """
+    if kernel not in KERNELS:
+        raise ValueError(f"unknown kernel {kernel!r}; expected one of {sorted(KERNELS)}")
+    if not (np.isfinite(bandwidth_scale) and bandwidth_scale > 0):
+        raise ValueError(f"bandwidth_scale must be positive and finite, got {bandwidth_scale}")
+    if isinstance(bandwidth, str) and bandwidth not in BANDWIDTH_MODES:
+        raise ValueError(f"bandwidth must be a positive float, an array, 'range' or 'auto', got {bandwidth!r}")
+
+
+def resolve_bandwidth(
+    spec: float | np.ndarray | str,
+    scale: float,
+    low: np.ndarray,
+    high: np.ndarray,
+    observations: np.ndarray | None = None,
+) -> np.ndarray | None:
+    """The (d,) bandwidth that ``spec`` gives on a box, or None while it needs a first batch.
+
+    :param spec: a positive float, an array of shape (d,), ``"range"`` or ``"auto"``
+    :param scale: multiplies the ``"range"`` and ``"auto"`` bandwidths
+    :param low: (d,) lower bounds of the box (may be infinite)
+    :param high: (d,) upper bounds of the box (may be infinite)
+    :param observations: (N, d) first batch of points for the median heuristic, or None
+    """
+    low = np.asarray(low, dtype=np.float64)
+    high = np.asarray(high, dtype=np.float64)
+    if isinstance(spec, str):
+        finite = np.isfinite(low) & np.isfinite(high) & (high > low)
+        if spec == "range" and np.all(finite):
+            bandwidth = RANGE_FRACTION * (high - low)
+        elif observations is None:
+            return None
+        else:
+            bandwidth = median_bandwidth(observations)
+            if spec == "range":
+                bandwidth = np.where(finite, RANGE_FRACTION * np.where(finite, high - low, 1.0), bandwidth)
+        bandwidth = scale * bandwidth
+    else:
+        bandwidth = spec
+    return validate_bandwidth(bandwidth, low.shape[0])
+
+
+class StateBandwidthMixin:
+    """The state kernel's options on a policy: validation at construction and resolution, at once or
+    from the first batch. The policy implements ``set_bandwidth(bandwidth)`` to build its kernels.
+
+    Used by every kernel policy, so that the same options give the same κ in each controller.
+    """
+
+    observation_space: "spaces.Box"  # noqa: F821  (set by BaseKernelPolicy)
+
+    def _init_bandwidth_options(self, kernel: str, bandwidth: float | np.ndarray | str, bandwidth_scale: float) -> None:
+        """Validate and store the kernel name, the bandwidth spec and its scale."""
+        check_bandwidth_options(kernel, bandwidth, bandwidth_scale)
+        self.kernel_name = kernel
+        self.bandwidth_spec = bandwidth
+        self.bandwidth_scale = float(bandwidth_scale)
+
+    def set_bandwidth(self, bandwidth: np.ndarray) -> None:
+        """Build the policy's kernels with this (d,) state bandwidth."""
+        raise NotImplementedError
+
+    def _state_kernel(self) -> ScalarKernel | None:
+        """The scalar state kernel κ, or None while its bandwidth waits for the first batch."""
+        raise NotImplementedError
+
+    @property
+    def bandwidth(self) -> np.ndarray | None:
+        """κ's (d,) bandwidth, or None while it waits for the first batch."""
+        kernel = self._state_kernel()
+        return None if kernel is None else kernel.bandwidth
+
+    def state_gram(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
+        """The scalar Gram matrix κ(X, Y) (the baseline's kernel)."""
+        kernel = self._state_kernel()
+        assert kernel is not None, "the kernel bandwidth is resolved from the first batch; call initialize()"
+        return kernel(X, Y)
+
+    def initialize(self, observations: np.ndarray) -> None:
+        """Resolve a data-dependent bandwidth from the first batch of states (no-op once known)."""
+        if self.bandwidth is None:
+            self._resolve_bandwidth(observations)
+
+    def _checked_expansion_arrays(
+        self, centres: np.ndarray, coefs: np.ndarray, bandwidth: np.ndarray, n_features: int, n_outputs: int
+    ) -> np.ndarray:
+        """Validate the saved arrays of a kernel expansion on this state kernel (for ``_set_arrays``).
+
+        :param centres: (n, n_features) centres
+        :param coefs: (n, n_outputs) coefficients
+        :param bandwidth: the state bandwidth, or an empty array while it is not resolved
+        :param n_features: input dimension of the expansion
+        :param n_outputs: coefficients per centre
+        :return: the validated (d,) bandwidth, or the empty array
+        """
+        if centres.ndim != 2 or centres.shape[1] != n_features:
+            raise ValueError(f"centres must have shape (n, {n_features}), got {centres.shape}")
+        if coefs.shape != (centres.shape[0], n_outputs):
+            raise ValueError(
+                f"coefs must have shape ({centres.shape[0]}, {n_outputs}) to match centres {centres.shape}, got {coefs.shape}"
+            )
+        if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(coefs))):
+            raise ValueError("centres and coefs must be finite, got NaN or inf")
+        if bandwidth.size == 0 and centres.shape[0] > 0:
+            raise ValueError("a policy with centres needs a bandwidth, got an empty bandwidth array")
+        return validate_bandwidth(bandwidth, self.observation_space.shape[0]) if bandwidth.size else bandwidth
+
+    def _resolve_bandwidth(self, observations: np.ndarray | None) -> None:
+        """Build the kernel once its bandwidth is known (at once, or from the first batch)."""
+        space = self.observation_space
+        bandwidth = resolve_bandwidth(self.bandwidth_spec, self.bandwidth_scale, space.low, space.high, observations)
+        if bandwidth is not None:
+            self.set_bandwidth(bandwidth)
