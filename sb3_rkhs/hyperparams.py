@@ -54,7 +54,53 @@ def sample_rkhs_ac_params(
     return convert_rkhs_ac_params(sampled)
 
 
+def convert_parametric_params(sampled: dict[str, Any]) -> dict[str, Any]:
+    """Turn raw sampled values into ParametricActorCritic (Para, Nat, ParaC) keyword arguments.
+
+    The search space is RKHSActorCritic's with the fixed centre count ``n_centres`` in place of the
+    centre budget ``max_centres`` and no KMP tolerance (the parametric mean is not sparsified).
+
+    :param sampled: the values named as in :func:`sample_rkhs_ac_params` (``trial.params``)
+    """
+    kwargs = convert_rkhs_ac_params({**sampled, "tolerance": 0.0})
+    kwargs["n_centres"] = kwargs.pop("max_centres")
+    del kwargs["tolerance"]
+    return kwargs
+
+
+def sample_parametric_params(
+    trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
+) -> dict[str, Any]:
+    """Sample Para/Nat/ParaC hyperparameters: the space of :func:`sample_rkhs_ac_params` with
+    ``n_centres`` for the centre count and no tolerance.
+
+    :param trial: the Optuna trial
+    :param n_actions: action dimension (unused)
+    :param n_envs: number of training envs (unused)
+    :param additional_args: rl_zoo3's extra arguments (unused)
+    """
+    return convert_parametric_params(
+        {
+            "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
+            "sigma_init": trial.suggest_float("sigma_init", 0.05, 3.0, log=True),
+            "one_minus_sigma_decay": trial.suggest_float("one_minus_sigma_decay", 1e-3, 0.2, log=True),
+            "n_episodes": trial.suggest_categorical("n_episodes", [2, 5, 10, 20, 40]),
+            "max_centres": trial.suggest_categorical("n_centres", [10, 20, 50, 100, 200]),
+            "step_size": trial.suggest_categorical("step_size", ["importance", "line_search"]),
+        }
+    )
+
+
+def _convert_parametric_trial(params: dict[str, Any]) -> dict[str, Any]:
+    """Converter for stored trials, whose centre count is named ``n_centres``."""
+    return convert_parametric_params({**params, "max_centres": params["n_centres"]})
+
+
 #: zoo key -> (sampler, converter); comparators add one line each
 SAMPLERS: dict[str, tuple[Callable[..., dict[str, Any]], Callable[[dict[str, Any]], dict[str, Any]]]] = {
     "rkhs_ac": (sample_rkhs_ac_params, convert_rkhs_ac_params),
+    "para": (sample_parametric_params, _convert_parametric_trial),
+    "nat": (sample_parametric_params, _convert_parametric_trial),
+    "parac": (sample_parametric_params, _convert_parametric_trial),
+    "rkhs1": (sample_rkhs_ac_params, convert_rkhs_ac_params),
 }

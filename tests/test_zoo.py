@@ -279,3 +279,21 @@ def test_coefficient_norms():
     with pytest.raises(ValueError, match="2-D"):
         plotting.coefficient_norms(np.ones(3))
 
+
+
+@pytest.mark.parametrize("key", ["rkhs_ac", "para", "nat", "parac", "rkhs1"])
+def test_every_controller_has_a_sampler_whose_params_build_it(key):
+    from sb3_rkhs import ALGOS
+    from sb3_rkhs.hyperparams import SAMPLERS
+
+    sampler, converter = SAMPLERS[key]
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=1))
+    for _ in range(3):
+        trial = study.ask()
+        params = sampler(trial, n_actions=1, n_envs=1, additional_args={})
+        assert params == converter(trial.params)
+        cls = ALGOS[key]
+        model = cls(next(iter(cls.policy_aliases)), TOY, **params)
+        assert model.n_episodes == params["n_episodes"]
+        centres = params.get("n_centres", params.get("max_centres"))
+        assert centres in (getattr(model, "n_centres", None), getattr(model, "max_centres", None))
