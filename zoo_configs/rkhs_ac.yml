@@ -23,14 +23,15 @@ rkhs/Toy-v0:
   sigma_decay: 0.93
 
 rkhs/MountainCar-v0:
-  n_timesteps: 200000  # untuned: to be measured
+  n_timesteps: 200000
   policy: 'RKHSPolicy'
   max_centres: 50
   gamma: 0.99
-  n_episodes: 10  # untuned: to be measured
-  step_size: 'importance'  # untuned: to be measured
-  sigma_init: 0.5  # untuned: to be measured
-  sigma_decay: 0.93  # untuned: to be measured
+  n_episodes: 10
+  step_size: 'importance'
+  sigma_init: 2.0   # 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
+  sigma_decay: 0.99
+  tolerance: 0.0    # always use the whole budget of 50 centres
 
 rkhs/PendulumSwingup-v0:
   n_timesteps: 1000000  # untuned: to be measured

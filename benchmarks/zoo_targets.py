@@ -1,0 +1,98 @@
+"""The zoo configs' learning targets (issue: tuned configs that solve all four environments).
+
+Trains each ``zoo_configs/rkhs_ac.yml`` entry over several seeds with the sweep runner (every env
+step counted, line search included), evaluates the deterministic policy on ``--eval-episodes``
+episodes every ``--eval-every`` steps, and prints each target with PASS, FAIL or NOT RUN:
+
+- Toy: median steps to 95% of the undiscounted optimum <= 10k;
+- MountainCar: median steps to 90% of the undiscounted optimum <= 200k;
+- PendulumSwingup: median final discounted return >= 60 within 1M steps;
+- Quadcopter: mean final return >= that of SB3's PPO and of SAC at the same budget, same run.
+
+    python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5
+"""
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from envs import REFERENCE_OPTIMA
+from sb3_rkhs.experiments import paper_grid, run_sweep
+from sb3_rkhs.experiments.configs import ENVS
+
+CONFIGS = Path(__file__).resolve().parent.parent / "zoo_configs"
+#: env -> (target kind, fraction or threshold, budget)
+TARGETS = {
+    "rkhs/Toy-v0": ("steps_to_fraction", 0.95, 10_000),
+    "rkhs/MountainCar-v0": ("steps_to_fraction", 0.90, 200_000),
+    "rkhs/PendulumSwingup-v0": ("final_discounted", 60.0, 1_000_000),
+    "rkhs/Quadcopter-v0": ("beats_ppo_and_sac", None, None),
+}
+
+
+def curves(results: Path, env_id: str, algo: str) -> list[pd.DataFrame]:
+    """The per-seed learning curves of one (env, algo) from the sweep's CSVs."""
+    folder = results / {full: short for short, full in ENVS.items()}[env_id] / algo
+    return [pd.read_csv(path) for path in sorted(folder.glob("seed_*.csv"))]
+
+
+def steps_to(curve: pd.DataFrame, threshold: float) -> float:
+    """First evaluated step count with an undiscounted return at or above ``threshold`` (inf if never)."""
+    hit = curve.loc[curve["return_undiscounted"] >= threshold, "steps"]
+    return float(hit.iloc[0]) if len(hit) else np.inf
+
+
+def verdict(env_id: str, results: Path) -> str:
+    kind, value, budget = TARGETS[env_id]
+    runs = curves(results, env_id, "rkhs_ac")
+    if not runs:
+        return f"{env_id}: NOT RUN"
+    finals = [c["return_undiscounted"].iloc[-1] for c in runs]
+    disc = [c["return_discounted"].iloc[-1] for c in runs]
+    head = f"{env_id}: {len(runs)} seeds, final return {np.median(finals):.2f} (median), discounted {np.median(disc):.2f}"
+    if kind == "steps_to_fraction":
+        optimum = REFERENCE_OPTIMA[env_id]["undiscounted"]
+        steps = np.median([steps_to(c, value * optimum) for c in runs])
+        ok = steps <= budget
+        return f"{head}; median steps to {value:.0%} of {optimum}: {steps:.0f} (target <= {budget}): {'PASS' if ok else 'FAIL'}"
+    if kind == "final_discounted":
+        ok = np.median(disc) >= value and all(c["steps"].iloc[-1] <= budget for c in runs)
+        return f"{head}; target discounted >= {value} within {budget} steps: {'PASS' if ok else 'FAIL'}"
+    others = {algo: curves(results, env_id, algo) for algo in ("ppo", "sac")}
+    if not all(others.values()):
+        return f"{head}; PPO/SAC not run: NOT RUN"
+    means = {algo: np.mean([c["return_undiscounted"].iloc[-1] for c in runs]) for algo, runs in others.items()}
+    mine = float(np.mean(finals))
+    ok = all(mine >= m for m in means.values())
+    return f"{head}; mean {mine:.2f} vs PPO {means['ppo']:.2f}, SAC {means['sac']:.2f}: {'PASS' if ok else 'FAIL'}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--envs", default="toy,mountaincar,pendulum,quadcopter")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--results", default="results/zoo_targets")
+    parser.add_argument("--eval-episodes", type=int, default=50)
+    parser.add_argument("--evals", type=int, default=20, help="evaluation points per run")
+    parser.add_argument("--quadcopter-steps", type=int, default=100_000, help="the quadcopter race's budget")
+    parser.add_argument("--engine", default="process")
+    parser.add_argument("--report-only", action="store_true", help="print the verdicts of existing results")
+    args = parser.parse_args()
+    results = Path(args.results)
+    env_ids = [ENVS.get(name, name) for name in args.envs.split(",")]
+    if not args.report_only:
+        for env_id in env_ids:
+            algos = ["rkhs_ac", "ppo", "sac"] if env_id == "rkhs/Quadcopter-v0" else ["rkhs_ac"]
+            budget = args.quadcopter_steps if env_id == "rkhs/Quadcopter-v0" else TARGETS[env_id][2]
+            jobs = paper_grid([env_id], algos, args.seeds, CONFIGS, timesteps=budget,
+                              eval_every=max(1, budget // args.evals), eval_episodes=args.eval_episodes)
+            run_sweep(jobs, results, engine=args.engine)
+    print()
+    for env_id in TARGETS:
+        print(verdict(env_id, results))
+
+
+if __name__ == "__main__":
+    main()
