@@ -12,6 +12,11 @@
 # sigma_decay, n_episodes, max_centres, tolerance and step_size (sb3_rkhs/hyperparams.py).
 # Centre budgets and gamma are the paper's; the horizons are set by the envs' registration.
 
+# Measured with `python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5` (every env step
+# counted; deterministic evaluation on 50 episodes at 20 points per run; optimum = fine-grid DP).
+
+# Toy, seeds 0-4, 10k steps: median final return 16.84 (99.6% of 16.90), discounted 15.14;
+# median steps to 95% of the optimum 3600 (target <= 10k: PASS).
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
@@ -22,6 +27,10 @@ rkhs/Toy-v0:
   sigma_init: 0.5
   sigma_decay: 0.93
 
+# MountainCar, seeds 0-4, 200k steps: median final return 13.79 (67% of 20.71), discounted 6.10;
+# best per seed 15.84, 17.56, 11.18, 18.06, 16.47 (at 200k, 40k, 190k, 100k, 110k steps): 90% is not
+# reached (target: FAIL). With bootstrap_truncated true the median final return was 14.49 (70%),
+# with one seed collapsing to 2.84 after peaking at 12.08. Not yet tuned further.
 rkhs/MountainCar-v0:
   n_timesteps: 200000
   policy: 'RKHSPolicy'
@@ -32,6 +41,7 @@ rkhs/MountainCar-v0:
   sigma_init: 2.0   # 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
   sigma_decay: 0.99
   tolerance: 0.0    # always use the whole budget of 50 centres
+  bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
 
 rkhs/PendulumSwingup-v0:
   n_timesteps: 1000000  # untuned: to be measured
