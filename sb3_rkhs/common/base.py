@@ -347,17 +347,25 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """The (m, m) matrix B of the compatible kernel's action factor (None: identity)."""
         return None
 
-    def _compatible_state_gram(self, observations: np.ndarray) -> np.ndarray:
-        """The state factor of the compatible kernel (κ(S, S) in the RKHS; Φ Φᵀ for a parametric mean)."""
-        return self._state_gram(observations)
+    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray | None = None) -> np.ndarray:
+        """The state factor of the compatible kernel (κ(S, S) in the RKHS; Φ Φᵀ for a parametric mean).
 
-    def _compatible_gram(self, batch: EpisodeBatch) -> np.ndarray:
+        :param observations: the batch's states
+        :param state_gram: κ(S, S) when the caller has it already (it is not computed twice)
+        """
+        return self._state_gram(observations) if state_gram is None else state_gram
+
+    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray | None = None) -> np.ndarray:
         """Gram matrix of the critic's compatible kernel on the batch (Gaussian policies).
 
         Built from the standardised noise (a − mean)/σ, see :mod:`sb3_rkhs.common.critic`.
+
+        :param batch: the iteration's episodes
+        :param state_gram: κ(S, S) when the caller has it already
         """
         noise = self.policy.standardized_noise(batch.observations, batch.actions)
-        return compatible_gram(self._compatible_state_gram(batch.observations), noise, self._action_correlation())
+        state_factor = self._compatible_state_gram(batch.observations, state_gram)
+        return compatible_gram(state_factor, noise, self._action_correlation())
 
     def _gaussian_coefficients(self, batch: EpisodeBatch, weights: np.ndarray) -> np.ndarray:
         """(N, m) coefficients of K(s_t, ·): weights_t Σ⁻¹(a_t − h(s_t)), or weights_t (a_t − h(s_t))/σ
@@ -541,9 +549,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
         obs = batch.observations
         bootstrap = self._values(batch.final_observations) if self.bootstrap_truncated else None
         returns = discounted_returns(batch, self.gamma, bootstrap)
+        state_gram = self._state_gram(obs)
         fit = fit_critic(
-            self._state_gram(obs),
-            self._compatible_gram(batch),
+            state_gram,
+            self._compatible_gram(batch, state_gram),
             returns,
             baseline=self.baseline,
             method=self.critic,

@@ -66,7 +66,7 @@ class ExpFamilyRKHSActorCritic(RKHSActorCritic):
     def _policy_options(self) -> dict[str, Any]:
         return {"action_grid": int(self.action_grid)}
 
-    def _compatible_gram(self, batch: EpisodeBatch) -> np.ndarray:
+    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray | None = None) -> np.ndarray:
         return self.policy.compatible_gram(batch.observations, batch.actions)
 
     def _grid_points(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -123,18 +123,18 @@ class ParametricActorCritic(BaseKernelActorCritic):
     def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
         return self.policy.state_gram(observations, other)
 
-    def _compatible_state_gram(self, observations: np.ndarray) -> np.ndarray:
+    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray | None = None) -> np.ndarray:
         """Φ Φᵀ: the compatible features of W are φ(s) ⊗ Σ⁻¹(a − h(s))."""
         phi = self.policy.features(observations)
         return phi @ phi.T
 
-    def _compatible_gram(self, batch: EpisodeBatch) -> np.ndarray:
+    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray | None = None) -> np.ndarray:
         """Gram matrix of the compatible features J(s)ᵀ Σ^{-1/2}(a − h(s)) (whitened, as the loop's).
 
         The weights give (Φ Φᵀ) ∘ (Z Zᵀ); with adapted centres the features of C add
         Ψ_C Ψ_Cᵀ with Ψ_C[t, (j, l)] = (z_t · w_j) ∂κ(s_t, c_j)/∂c_jl.
         """
-        gram = super()._compatible_gram(batch)
+        gram = super()._compatible_gram(batch, state_gram)
         if self.adapt_centres:
             obs = batch.observations
             noise = self.policy.standardized_noise(obs, batch.actions)
