@@ -43,6 +43,10 @@ rkhs/MountainCar-v0:
   tolerance: 0.0    # always use the whole budget of 50 centres
   bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
 
+# PendulumSwingup: not yet measured over 5 seeds. Single-seed probes (seed 0, 1M steps, 3 evaluation
+# episodes, constructor defaults plus sigma_init 1.0): sigma_decay 0.99 peaked at 52.0 discounted
+# (330 undiscounted) at 400k steps and fell to 31.2 at 1M; sigma_decay 0.98 plateaued at 45.0
+# (254.3) and ended at 40.4. The target (60 discounted within 1M) is not reached yet.
 rkhs/PendulumSwingup-v0:
   n_timesteps: 1000000  # untuned: to be measured
   policy: 'RKHSPolicy'
@@ -53,6 +57,11 @@ rkhs/PendulumSwingup-v0:
   sigma_init: 0.5  # untuned: to be measured
   sigma_decay: 0.93  # untuned: to be measured
 
+# Quadcopter race, seeds 0-2, 30k steps, 10 evaluation episodes (benchmarks/zoo_targets.py --envs
+# quadcopter --seeds 3 --quadcopter-steps 30000 --eval-episodes 10 --evals 10): this entry 17.01,
+# 18.12, 14.17 (mean 16.43); PPO (SB3 defaults) 28.01, 30.56, 29.08 (mean 29.22); SAC (SB3 defaults)
+# 6.30, 7.50, 32.46 (mean 15.42): FAIL against PPO. Single-seed probes with the constructor
+# defaults: bandwidth_scale 2 and 5 reached 20.5 at 30k steps, bandwidth_scale 0.3 only 9.7.
 rkhs/Quadcopter-v0:
   n_timesteps: 200000  # untuned: to be measured
   policy: 'RKHSPolicy'
