@@ -5,7 +5,7 @@ from typing import Any, ClassVar
 import numpy as np
 import torch as th
 from stable_baselines3.common.logger import Image, TensorBoardOutputFormat
-from stable_baselines3.common.type_aliases import GymEnv, Schedule
+from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_rkhs.common import plotting
 from sb3_rkhs.common.base import BaseKernelActorCritic, check_int
@@ -59,32 +59,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
         kmp_max_points: int = 2000,
         kmp_max_candidates: int = 1000,
         plot_interval: int | None = 10,
-        gamma: float = 0.99,
-        n_episodes: int = 10,
-        step_size: str | float | Schedule = "importance",
-        n_step_candidates: int = 50,
-        line_search_episodes: int = 1,
-        line_search_deterministic: bool = True,
-        min_ess_fraction: float = 0.3,
-        sigma_init: float | str | Schedule = 0.5,
-        sigma_mode: str = "decay",
-        sigma_decay: float = 0.93,
-        sigma_min: float = 0.02,
-        sigma_lr: float = 0.1,
-        baseline: str = "kernel",
-        critic: str = "ridge",
-        critic_ridge: float = 0.1,
-        critic_max_centres: int = 200,
-        gradient: str = "vanilla",
-        bootstrap_truncated: bool = True,
-        n_threads: int | None = 1,
-        policy_kwargs: dict[str, Any] | None = None,
-        stats_window_size: int = 100,
-        tensorboard_log: str | None = None,
-        seed: int | None = None,
-        verbose: int = 0,
-        device: th.device | str = "cpu",
-        _init_setup_model: bool = True,
+        **kwargs: Any,
     ) -> None:
         self.max_centres = max_centres
         self.tolerance = tolerance
@@ -94,36 +69,7 @@ class RKHSActorCritic(BaseKernelActorCritic):
         self.kmp_max_candidates = kmp_max_candidates
         self.plot_interval = plot_interval if plot_interval else None
         self._start_state: np.ndarray | None = None
-        super().__init__(
-            policy,
-            env,
-            gamma=gamma,
-            n_episodes=n_episodes,
-            step_size=step_size,
-            n_step_candidates=n_step_candidates,
-            line_search_episodes=line_search_episodes,
-            line_search_deterministic=line_search_deterministic,
-            min_ess_fraction=min_ess_fraction,
-            sigma_init=sigma_init,
-            sigma_mode=sigma_mode,
-            sigma_decay=sigma_decay,
-            sigma_min=sigma_min,
-            sigma_lr=sigma_lr,
-            baseline=baseline,
-            critic=critic,
-            critic_ridge=critic_ridge,
-            critic_max_centres=critic_max_centres,
-            gradient=gradient,
-            bootstrap_truncated=bootstrap_truncated,
-            n_threads=n_threads,
-            policy_kwargs=policy_kwargs,
-            stats_window_size=stats_window_size,
-            tensorboard_log=tensorboard_log,
-            seed=seed,
-            verbose=verbose,
-            device=device,
-            _init_setup_model=_init_setup_model,
-        )
+        super().__init__(policy, env, **kwargs)
 
     def _check_hyperparameters(self) -> None:
         super()._check_hyperparameters()
