@@ -205,6 +205,25 @@ def test_report_numbers_equal_hand_computed_values_and_pngs_are_written(tmp_path
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
 
 
+def test_report_compares_unequal_budgets_at_the_common_budget(tmp_path):
+    results = tmp_path / "results"
+    # rkhs_ac ran to step 200 (finals 14 and 16, 10 and 12 at step 100); sac only to step 100 (values 4 and 6)
+    for seed, (mid, final) in enumerate([(10.0, 14.0), (12.0, 16.0)]):
+        synthetic_run(results, "rkhs_ac", seed, [1.0, mid, final], seconds=1.0)
+        synthetic_run(results, "sac", seed, [1.0, 4.0 + 2 * seed], seconds=5.0)
+    text = write_report(results)
+    assert "At the common budget of 100 env steps" in text
+    # at step 100: rkhs_ac 10 and 12 -> 11.00 ± 1.00 (65.1% of 16.90), sac 4 and 6 -> 5.00 ± 1.00
+    assert "| rkhs_ac | 2 | 11.00 ± 1.00 | 11.00 [" in text and "| 65.1% |" in text
+    assert "| sac | 2 | 5.00 ± 1.00 | 5.00 [" in text
+    # equal budgets: no extra table
+    equal = tmp_path / "equal"
+    for seed in range(2):
+        synthetic_run(equal, "rkhs_ac", seed, [1.0, 2.0, 3.0], seconds=1.0)
+        synthetic_run(equal, "sac", seed, [1.0, 2.0, 4.0], seconds=1.0)
+    assert "common budget" not in write_report(equal)
+
+
 def test_statistics_against_hand_computed_values():
     assert iqm([1.0, 2.0, 3.0, 4.0, 100.0]) == pytest.approx(3.0)  # n=5: drop one each end
     assert iqm([5, 1, 7, 3, 2, 8, 6, 4]) == pytest.approx(4.5)  # n=8: drop two each end -> 3, 4, 5, 6

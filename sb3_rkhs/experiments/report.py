@@ -192,6 +192,34 @@ def markdown_table(rows: list[Summary]) -> str:
     return "\n".join(lines)
 
 
+def common_budget_table(by_algo: dict[str, list[Run]], optimum: float | None) -> str:
+    """When an env's algorithms ran with different env-step budgets (a slow baseline given a
+    smaller one), the table of every algorithm's return at the smallest of them, so that the
+    comparison is at equal env steps; empty text when the budgets are equal.
+
+    The value of a run at N steps is its last evaluation at or before N (zero-order hold).
+
+    :param by_algo: the env's runs per algorithm
+    :param optimum: the undiscounted optimum (None: unknown)
+    """
+    if len({run.timesteps for runs in by_algo.values() for run in runs}) < 2:
+        return ""
+    common = min(run.curve.steps[-1] for runs in by_algo.values() for run in runs)
+    lines = [
+        f"At the common budget of {common:,} env steps (each run's last evaluation at or before it):",
+        "",
+        f"| controller | seeds | return at {common:,} steps (mean ± s.e.) | IQM [95% CI] | % of optimum |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for algo in _algo_order(set(by_algo)):
+        values = np.array([float(hold(run.curve.steps, run.curve.undiscounted, np.array([common]))[0]) for run in by_algo[algo]])
+        ci = bootstrap_ci(values) if values.size > 1 else None
+        percent = "—" if optimum is None else f"{100.0 * values.mean() / optimum:.1f}%"
+        ci_text = f" [{ci[0]:.2f}, {ci[1]:.2f}]" if ci is not None else ""
+        lines.append(f"| {algo} | {values.size} | {_pm(mean_se(values))} | {float(iqm(values)):.2f}{ci_text} | {percent} |")
+    return "\n".join(lines)
+
+
 def noise_note(rows: list[Summary]) -> str:
     """Whether the two best controllers by IQM differ beyond noise (their 95% CIs overlap or not).
 
@@ -375,6 +403,7 @@ def write_report(results: Path) -> str:
             "",
             noise_note(rows),
             "",
+            *([common, ""] if (common := common_budget_table(by_algo, optimum)) else []),
             "Configs:",
             *[f"- {algo}: {by_algo[algo][0].source or 'unknown (no status JSON)'}" for algo in _algo_order(set(by_algo))],
         ]
