@@ -297,3 +297,27 @@ def test_every_controller_has_a_sampler_whose_params_build_it(key):
         assert model.n_episodes == params["n_episodes"]
         centres = params.get("n_centres", params.get("max_centres"))
         assert centres in (getattr(model, "n_centres", None), getattr(model, "max_centres", None))
+
+
+# ----------------------------------------------------------------------------- config fairness
+#: loop settings the paper holds equal across controllers (§4): samples, line search, σ schedule, kernel
+SHARED_LOOP_KEYS = ("n_timesteps", "gamma", "n_episodes", "step_size", "min_ess_fraction", "sigma_init",
+                    "sigma_decay", "bootstrap_truncated", "policy_kwargs")
+
+
+@pytest.mark.parametrize("comparator", ["para", "nat", "parac", "rkhs1"])
+def test_comparator_configs_share_the_rkhs_ac_loop_settings(comparator):
+    import yaml
+
+    reference = yaml.safe_load((ROOT / "zoo_configs" / "rkhs_ac.yml").read_text())
+    other = yaml.safe_load((ROOT / "zoo_configs" / f"{comparator}.yml").read_text())
+    centres = "max_centres" if comparator == "rkhs1" else "n_centres"
+    for env_id in ("rkhs/Toy-v0", "rkhs/MountainCar-v0", "rkhs/PendulumSwingup-v0", "rkhs/Quadcopter-v0"):
+        mine, theirs = reference[env_id], other.get(env_id)
+        if theirs is None:  # the sweep runner then derives the entry from rkhs_ac's
+            continue
+        assert theirs[centres] == mine["max_centres"], (comparator, env_id)
+        for key in SHARED_LOOP_KEYS:
+            if key == "policy_kwargs" and key not in mine:
+                continue
+            assert theirs.get(key) == mine.get(key), (comparator, env_id, key)

@@ -20,37 +20,41 @@ rkhs/Toy-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 rkhs/MountainCar-v0:
-  n_timesteps: 200000  # untuned: to be measured
   policy: 'ParametricPolicy'
   n_centres: 50
+  n_timesteps: 200000
   gamma: 0.99
-  n_episodes: 10
-  step_size: 'importance'
+  n_episodes: 20
+  step_size: importance
+  min_ess_fraction: 0.45
+  sigma_init: 2.0
+  sigma_decay: 0.99
+  bootstrap_truncated: false
   n_step_candidates: 50
-  sigma_init: 0.5
-  sigma_decay: 0.93  # untuned: to be measured
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 rkhs/PendulumSwingup-v0:
-  n_timesteps: 1000000  # untuned: to be measured
   policy: 'ParametricPolicy'
   n_centres: 100
+  n_timesteps: 1000000
   gamma: 0.99
   n_episodes: 10
-  step_size: 'importance'
+  step_size: importance
+  min_ess_fraction: 0.45
+  sigma_init: 1.0
+  sigma_decay: 0.99
   n_step_candidates: 50
-  sigma_init: 0.5
-  sigma_decay: 0.93  # untuned: to be measured
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 rkhs/Quadcopter-v0:
-  n_timesteps: 200000  # untuned: to be measured
   policy: 'ParametricPolicy'
   n_centres: 100
+  n_timesteps: 30000
   gamma: 0.99
   n_episodes: 10
-  step_size: 'importance'
-  n_step_candidates: 50
+  step_size: importance
+  min_ess_fraction: 0.6
   sigma_init: 0.5
-  sigma_decay: 0.93  # untuned: to be measured
-  policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
+  sigma_decay: 0.97
+  n_step_candidates: 50
+  policy_kwargs: "dict(bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"

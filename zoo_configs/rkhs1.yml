@@ -22,30 +22,33 @@ rkhs/Toy-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 rkhs/MountainCar-v0:
-  n_timesteps: 200000  # untuned: to be measured
   policy: 'ExpFamilyPolicy'
   max_centres: 50
   action_grid: 21
+  n_timesteps: 200000
   gamma: 0.99
-  n_episodes: 10
-  step_size: 'importance'
+  n_episodes: 20
+  step_size: importance
+  min_ess_fraction: 0.45
+  sigma_init: 2.0
+  sigma_decay: 0.99
+  bootstrap_truncated: false
   n_step_candidates: 50
-  sigma_init: 0.5
-  sigma_decay: 0.93  # untuned: to be measured
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # The paper abandoned RKHS1 on the pendulum for the cost of acting; it runs, slowly.
 rkhs/PendulumSwingup-v0:
-  n_timesteps: 1000000  # untuned: to be measured
   policy: 'ExpFamilyPolicy'
   max_centres: 100
   action_grid: 21
+  n_timesteps: 1000000
   gamma: 0.99
   n_episodes: 10
-  step_size: 'importance'
+  step_size: importance
+  min_ess_fraction: 0.45
+  sigma_init: 1.0
+  sigma_decay: 0.99
   n_step_candidates: 50
-  sigma_init: 0.5
-  sigma_decay: 0.93  # untuned: to be measured
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/Quadcopter-v0 is left out for RKHS1: its three action dimensions make the grid 21^3 = 9261

@@ -27,50 +27,63 @@ rkhs/Toy-v0:
   sigma_init: 0.5
   sigma_decay: 0.93
 
-# MountainCar, seeds 0-4, 200k steps: median final return 13.79 (67% of 20.71), discounted 6.10;
-# best per seed 15.84, 17.56, 11.18, 18.06, 16.47 (at 200k, 40k, 190k, 100k, 110k steps): 90% is not
-# reached (target: FAIL). With bootstrap_truncated true the median final return was 14.49 (70%),
-# with one seed collapsing to 2.84 after peaking at 12.08. Not yet tuned further.
+# MountainCar, seeds 0-4, 200k env steps, deterministic evaluation on 50 episodes every 10k steps
+# (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 16.9, 17.2, 17.6,
+# 17.9, 17.8 (median 17.61 = 85% of the DP optimum 20.71; discounted 7.58), best per seed 17.9-18.1
+# (at 110k-200k steps); 90% (18.64) is not reached: target FAIL. Median curve: 2.4 at 10k steps,
+# 11.3 at 40k, 16.4 at 60k, 17.5 at 90k, 17.9 at 110k, 17.6 at 200k. Every seed plateaus at 85-87%. 4-seed
+# probes at 30 evaluation episodes: 10 episodes per iteration with an ESS floor of 0.3 gave 67% and
+# curves that peaked then fell (17.6 -> 7.9); floors 0.6 / 0.8 gave 79% / 75%; 20 episodes and
+# 0.6, 85%; 30 episodes 88%; σ decay 0.98 or 0.97 and bandwidth_scale 0.5 / 0.7 / 1.5 were no better.
 rkhs/MountainCar-v0:
   n_timesteps: 200000
   policy: 'RKHSPolicy'
   max_centres: 50
   gamma: 0.99
-  n_episodes: 10
+  n_episodes: 20    # 10 episodes per iteration gave noisy gradients and curves that peaked then fell
   step_size: 'importance'
+  min_ess_fraction: 0.45  # the IS line search may not rely on fewer than 9 of the 20 episodes
   sigma_init: 2.0   # 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
   sigma_decay: 0.99
   tolerance: 0.0    # always use the whole budget of 50 centres
   bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
 
-# PendulumSwingup: not yet measured over 5 seeds. Single-seed probes (seed 0, 1M steps, 3 evaluation
-# episodes, constructor defaults plus sigma_init 1.0): sigma_decay 0.99 peaked at 52.0 discounted
-# (330 undiscounted) at 400k steps and fell to 31.2 at 1M; sigma_decay 0.98 plateaued at 45.0
-# (254.3) and ended at 40.4. The target (60 discounted within 1M) is not reached yet.
+# PendulumSwingup: MEASURED_PENDULUM
 rkhs/PendulumSwingup-v0:
-  n_timesteps: 1000000  # untuned: to be measured
+  n_timesteps: 1000000
   policy: 'RKHSPolicy'
   max_centres: 100
   gamma: 0.99
-  n_episodes: 10  # untuned: to be measured
-  step_size: 'importance'  # untuned: to be measured
-  sigma_init: 0.5  # untuned: to be measured
-  sigma_decay: 0.93  # untuned: to be measured
+  n_episodes: 10
+  step_size: 'importance'
+  min_ess_fraction: 0.45
+  sigma_init: 1.0   # one half-range (3 N m)
+  sigma_decay: 0.99  # 0.985 plateaued at 52 discounted on seed 0; 0.98 at 45
+  tolerance: 0.0    # use all 100 centres (the default tolerance 1e-4 kept only 14-16)
 
-# Quadcopter race, seeds 0-2, 30k steps, 10 evaluation episodes (benchmarks/zoo_targets.py --envs
-# quadcopter --seeds 3 --quadcopter-steps 30000 --eval-episodes 10 --evals 10): this entry 17.01,
-# 18.12, 14.17 (mean 16.43); PPO (SB3 defaults) 28.01, 30.56, 29.08 (mean 29.22); SAC (SB3 defaults)
-# 6.30, 7.50, 32.46 (mean 15.42): FAIL against PPO. Single-seed probes with the constructor
-# defaults: bandwidth_scale 2 and 5 reached 20.5 at 30k steps, bandwidth_scale 0.3 only 9.7.
+# Quadcopter race, seeds 0-4, 30k env steps, deterministic evaluation on 10 episodes every 3k steps
+# (python benchmarks/zoo_targets.py --envs quadcopter --seeds 5 --quadcopter-steps 30000
+# --eval-episodes 10 --evals 10): final returns 36.69, 35.69, 35.40, 36.41, 35.52 (mean 35.94,
+# discounted 26.43; about 50 s each); PPO (SB3 defaults) 28.01, 30.56, 29.08, 25.65, 29.11 (mean
+# 28.48, about 75 s); SAC (SB3 defaults) 6.30, 7.50, 32.46, 6.37, 7.35 (mean 12.00, about 670 s):
+# PASS. The optimum is not known (an episode's return is at most 50). The curves rise at every
+# evaluation after 9k steps (seed 0: 12.3 at 3k, 29.1 at 9k, 36.7 at 30k).
 rkhs/Quadcopter-v0:
-  n_timesteps: 200000  # untuned: to be measured
+  n_timesteps: 30000  # the race's budget (SAC takes about 12 minutes per run here)
   policy: 'RKHSPolicy'
   max_centres: 100
   gamma: 0.99
-  n_episodes: 10  # untuned: to be measured
-  step_size: 'importance'  # untuned: to be measured
-  sigma_init: 0.5  # untuned: to be measured
-  sigma_decay: 0.93  # untuned: to be measured
+  n_episodes: 10
+  step_size: 'importance'
+  min_ess_fraction: 0.6
+  sigma_init: 0.5
+  sigma_decay: 0.97
+  tolerance: 0.0
+  # Per-dimension bandwidths in the state's units (px, py, pz m; φ, θ, ψ rad; u, v, w m/s; p, q, r
+  # rad/s; F N): the kernel resolves position at 1 m and velocity at 2 m/s and is nearly flat in
+  # attitude, rates and thrust. "range" (10 m in position) could not tell the start from the
+  # target: 3 seeds at 30k steps ended at 19.3 mean with bandwidth_scale 3, against 35.9 with these.
+  policy_kwargs: "dict(bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"
 
 # A standard Gymnasium task (horizon 200), to show that any Box-action env works.
 Pendulum-v1:
