@@ -48,7 +48,14 @@ rkhs/MountainCar-v0:
   tolerance: 0.0    # always use the whole budget of 50 centres
   bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
 
-# PendulumSwingup: MEASURED_PENDULUM
+# PendulumSwingup, seeds 0-4, 1M env steps, deterministic evaluation on 50 episodes every 52k steps
+# (python benchmarks/zoo_targets.py --envs pendulum --seeds 5): final discounted returns 64.3, 63.8,
+# 63.1, 58.4, 64.8 (median 63.81 = 89% of the DP optimum 71.7; undiscounted median 355.5 = 96% of
+# 368.8): target (>= 60 discounted) PASS. 370-550 s per run. Median discounted curve: 26.7 at 52k,
+# 41.5 at 208k, 54.0 at 416k, 59.1 at 520k, 61.9 at 728k, 63.8 at 1M (still rising slowly).
+# Single-seed probes (seed 0, 10 evaluation episodes): the default tolerance (1e-4, 14-16 centres
+# used) with ESS floor 0.3 peaked at 52.0 at 400k and fell to 31.2; tolerance 0 with floor 0.6
+# reached 58.6, floor 0.45 64.6; σ decay 0.985 plateaued at 52.2, 0.98 at 45.
 rkhs/PendulumSwingup-v0:
   n_timesteps: 1000000
   policy: 'RKHSPolicy'
@@ -85,11 +92,19 @@ rkhs/Quadcopter-v0:
   # target: 3 seeds at 30k steps ended at 19.3 mean with bandwidth_scale 3, against 35.9 with these.
   policy_kwargs: "dict(bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"
 
-# A standard Gymnasium task (horizon 200), to show that any Box-action env works.
+# A standard Gymnasium task (horizon 200), to show that any Box-action env works. Measured on one
+# seed only (seed 0, 10 evaluation episodes every 20k steps): -1071.7 at the start, -232.7 at 40k,
+# -136.3 at 100k, -137.0 at 200k (110 s). The constructor defaults (σ decay 0.93, tolerance 1e-4:
+# 34 centres) stalled at -850 after 200k steps.
 Pendulum-v1:
-  n_timesteps: 200000  # untuned: to be measured
+  n_timesteps: 100000
   policy: 'RKHSPolicy'
   max_centres: 100
   gamma: 0.99
-  n_episodes: 10  # untuned: to be measured
-  policy_kwargs: "dict(bandwidth='range', bandwidth_scale=1.0)"  # untuned: to be measured
+  n_episodes: 10
+  step_size: 'importance'
+  min_ess_fraction: 0.45
+  sigma_init: 1.0
+  sigma_decay: 0.98
+  tolerance: 0.0
+  policy_kwargs: "dict(bandwidth='range', bandwidth_scale=1.0)"
