@@ -13,6 +13,26 @@ from typing import Any
 import optuna
 
 
+def _sample_loop_params(trial: optuna.Trial, centres_name: str) -> dict[str, Any]:
+    """The search space every controller shares: bandwidth scale, σ and its decay, episodes per
+    iteration, the centre budget (suggested as ``centres_name``, returned as ``max_centres``), the
+    step-size mode and the ESS floor of the importance line search (``min_ess_fraction``, which the
+    tuning of the zoo configs found decisive).
+
+    :param trial: the Optuna trial
+    :param centres_name: the trial's parameter name of the centre budget
+    """
+    return {
+        "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
+        "sigma_init": trial.suggest_float("sigma_init", 0.05, 3.0, log=True),
+        "one_minus_sigma_decay": trial.suggest_float("one_minus_sigma_decay", 1e-3, 0.2, log=True),
+        "n_episodes": trial.suggest_categorical("n_episodes", [2, 5, 10, 20, 40]),
+        "max_centres": trial.suggest_categorical(centres_name, [10, 20, 50, 100, 200]),
+        "step_size": trial.suggest_categorical("step_size", ["importance", "line_search"]),
+        "min_ess_fraction": trial.suggest_float("min_ess_fraction", 0.2, 0.8),
+    }
+
+
 def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
     """Turn raw sampled values into RKHSActorCritic keyword arguments.
 
@@ -26,6 +46,7 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         "max_centres": int(sampled["max_centres"]),
         "tolerance": float(sampled["tolerance"]),
         "step_size": str(sampled["step_size"]),
+        "min_ess_fraction": float(sampled["min_ess_fraction"]),
     }
 
 
@@ -33,7 +54,8 @@ def sample_rkhs_ac_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
     """Sample RKHSActorCritic hyperparameters: bandwidth scale, σ and its decay, episodes per
-    iteration, centre budget and KMP tolerance, and the step-size mode.
+    iteration, centre budget and KMP tolerance, the step-size mode and the ESS floor of the importance
+    line search (``min_ess_fraction``).
 
     :param trial: the Optuna trial
     :param n_actions: action dimension (unused; part of rl_zoo3's sampler signature)
@@ -41,15 +63,8 @@ def sample_rkhs_ac_params(
     :param additional_args: rl_zoo3's extra arguments (unused; they concern HER replay buffers)
     :return: keyword arguments for the constructor
     """
-    sampled = {
-        "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
-        "sigma_init": trial.suggest_float("sigma_init", 0.05, 3.0, log=True),
-        "one_minus_sigma_decay": trial.suggest_float("one_minus_sigma_decay", 1e-3, 0.2, log=True),
-        "n_episodes": trial.suggest_categorical("n_episodes", [2, 5, 10, 20, 40]),
-        "max_centres": trial.suggest_categorical("max_centres", [10, 20, 50, 100, 200]),
-        "tolerance": trial.suggest_float("tolerance", 1e-6, 1e-2, log=True),
-        "step_size": trial.suggest_categorical("step_size", ["importance", "line_search"]),
-    }
+    sampled = _sample_loop_params(trial, "max_centres")
+    sampled["tolerance"] = trial.suggest_float("tolerance", 1e-6, 1e-2, log=True)
     trial.set_user_attr("sigma_decay", 1.0 - sampled["one_minus_sigma_decay"])
     return convert_rkhs_ac_params(sampled)
 
@@ -79,16 +94,7 @@ def sample_parametric_params(
     :param n_envs: number of training envs (unused)
     :param additional_args: rl_zoo3's extra arguments (unused)
     """
-    return convert_parametric_params(
-        {
-            "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
-            "sigma_init": trial.suggest_float("sigma_init", 0.05, 3.0, log=True),
-            "one_minus_sigma_decay": trial.suggest_float("one_minus_sigma_decay", 1e-3, 0.2, log=True),
-            "n_episodes": trial.suggest_categorical("n_episodes", [2, 5, 10, 20, 40]),
-            "max_centres": trial.suggest_categorical("n_centres", [10, 20, 50, 100, 200]),
-            "step_size": trial.suggest_categorical("step_size", ["importance", "line_search"]),
-        }
-    )
+    return convert_parametric_params(_sample_loop_params(trial, "n_centres"))
 
 
 def _convert_parametric_trial(params: dict[str, Any]) -> dict[str, Any]:

@@ -26,7 +26,7 @@ from sb3_rkhs.hyperparams import convert_rkhs_ac_params, sample_rkhs_ac_params
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = str(ROOT / "zoo_configs" / "rkhs_ac.yml")
 TOY = "rkhs/Toy-v0"
-SAMPLED = {"bandwidth_scale", "sigma_init", "one_minus_sigma_decay", "n_episodes", "max_centres", "tolerance", "step_size"}
+SAMPLED = {"bandwidth_scale", "sigma_init", "one_minus_sigma_decay", "n_episodes", "max_centres", "tolerance", "step_size", "min_ess_fraction"}
 
 
 def zoo(*args: str, cwd: Path) -> str:

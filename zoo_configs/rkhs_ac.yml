@@ -9,7 +9,7 @@
 #   sigma_mode: schedule
 #   sigma_init: lin_0.5
 # -optimize samples bandwidth_scale (in policy_kwargs, which then replaces the entry's), sigma_init,
-# sigma_decay, n_episodes, max_centres, tolerance and step_size (sb3_rkhs/hyperparams.py).
+# sigma_decay, n_episodes, max_centres, tolerance, step_size and min_ess_fraction (sb3_rkhs/hyperparams.py).
 # Centre budgets and gamma are the paper's; the horizons are set by the envs' registration.
 
 # Measured with `python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5` (every env step
