@@ -125,7 +125,8 @@ def test_parac_gradient_in_the_centres_matches_finite_differences_of_the_surroga
     centres = model.policy.centres.copy()
     numeric = finite_difference(lambda C: surrogate(model, batch, weights, {"centres": C}), centres)
     assert np.max(np.abs(numeric)) > 1e-3  # random initial weights: the centre gradient is not zero
-    np.testing.assert_allclose(direction.centres, numeric, rtol=1e-5, atol=1e-8)
+    # the gradient with the centres in bandwidth units: b² ⊙ ∂/∂C
+    np.testing.assert_allclose(direction.centres, numeric * model.policy.kernel.bandwidth**2, rtol=1e-5, atol=1e-8)
     numeric_w = finite_difference(lambda W: surrogate(model, batch, weights, {"weights": W}), model.policy.weights.copy())
     np.testing.assert_allclose(direction.weights, numeric_w, rtol=1e-6, atol=1e-8)
 

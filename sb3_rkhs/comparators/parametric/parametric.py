@@ -164,13 +164,23 @@ class ParametricActorCritic(BaseKernelActorCritic):
 
     def _gradient_direction(self, batch: EpisodeBatch, weights: np.ndarray) -> ParametricDirection:
         """Σ_t J(s_t)ᵀ c_t with c_t the loop's per-step coefficients (Â_t/N · Σ⁻¹(a_t − h(s_t)) for
-        the vanilla gradient): Φᵀ C for W, Σ_t (c_t · w_j) ∂κ(s_t, c_j)/∂c_j for the centres."""
+        the vanilla gradient): Φᵀ C for W, Σ_t (c_t · w_j) ∂κ(s_t, c_j)/∂c_j for the centres.
+
+        The vanilla centre gradient is then multiplied by the squared bandwidth of each state
+        dimension: it is the gradient with the centres measured in bandwidth units (c = b ⊙ u, so
+        that a step Δu moves c by b ⊙ Δu = b² ⊙ ∂/∂c). This is a positive diagonal preconditioner,
+        so the direction still ascends; without it the Euclidean gradient mixes units, its centre
+        part grows as 1/b² (MountainCar's velocity bandwidth is 0.014), and after the step
+        normalisation the weights barely move (measured: ParaC did not learn MountainCar at all).
+        The natural gradient needs no such choice: it is invariant to the parametrisation."""
         obs = batch.observations
         policy = self.policy
         coefs = self._gaussian_coefficients(batch, weights)
         direction = ParametricDirection(policy.features(obs).T @ coefs)
         if self.adapt_centres:
             direction.centres = np.einsum("tk,jk,tjl->jl", coefs, policy.weights, policy.centre_gradient(obs))
+            if not self.natural:
+                direction.centres = direction.centres * policy.kernel.bandwidth**2
         if self.natural:
             direction = self._as_direction(self.natural_direction(obs, direction.vector()))
         return direction
