@@ -49,6 +49,10 @@ rkhs/PendulumSwingup-v0:
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
   n_centres: 100
+  # Fixed centres on the first batch's states: spread over the 13-D observation box (±50 m) with
+  # 1 m bandwidths, almost none lies near the flown path (measured: Para ended at 0.06-0.6 on 4
+  # seeds). The RKHS methods also take their centres from visited states.
+  centres: 'batch'
   n_timesteps: 30000
   gamma: 0.99
   n_episodes: 10
