@@ -172,6 +172,11 @@ def _pm(mean_and_se: tuple[float, float]) -> str:
     return f"{mean:.2f} ± {se:.2f}" if np.isfinite(se) else f"{mean:.2f} (1 seed)"
 
 
+def _iqm_text(value: float, ci: tuple[float, float], n: int) -> str:
+    """"IQM [low, high]", without the interval for a single seed."""
+    return f"{value:.2f}" + (f" [{ci[0]:.2f}, {ci[1]:.2f}]" if n > 1 else "")
+
+
 def markdown_table(rows: list[Summary]) -> str:
     """The markdown table of one env's controllers.
 
@@ -184,9 +189,8 @@ def markdown_table(rows: list[Summary]) -> str:
     ]
     for r in rows:
         percent = "—" if r.percent is None else f"{r.percent:.1f}%"
-        ci = f" [{r.ci[0]:.2f}, {r.ci[1]:.2f}]" if r.n > 1 else ""
         lines.append(
-            f"| {r.algo} | {r.n} | {_pm(r.final)} | {r.iqm:.2f}{ci} | {percent} "
+            f"| {r.algo} | {r.n} | {_pm(r.final)} | {_iqm_text(r.iqm, r.ci, r.n)} | {percent} "
             f"| {r.steps_to_target} | {_pm(r.final_discounted)} | {r.seconds:.1f} | {r.steps_used:,} |"
         )
     return "\n".join(lines)
@@ -213,10 +217,9 @@ def common_budget_table(by_algo: dict[str, list[Run]], optimum: float | None) ->
     ]
     for algo in _algo_order(set(by_algo)):
         values = np.array([float(hold(run.curve.steps, run.curve.undiscounted, np.array([common]))[0]) for run in by_algo[algo]])
-        ci = bootstrap_ci(values) if values.size > 1 else None
         percent = "—" if optimum is None else f"{100.0 * values.mean() / optimum:.1f}%"
-        ci_text = f" [{ci[0]:.2f}, {ci[1]:.2f}]" if ci is not None else ""
-        lines.append(f"| {algo} | {values.size} | {_pm(mean_se(values))} | {float(iqm(values)):.2f}{ci_text} | {percent} |")
+        iqm_text = _iqm_text(float(iqm(values)), bootstrap_ci(values), values.size)
+        lines.append(f"| {algo} | {values.size} | {_pm(mean_se(values))} | {iqm_text} | {percent} |")
     return "\n".join(lines)
 
 
