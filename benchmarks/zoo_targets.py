@@ -10,9 +10,18 @@ episodes every ``--eval-every`` steps, and prints each target with PASS, FAIL or
 - Quadcopter: mean final return >= that of SB3's PPO and of SAC at the same budget, same run.
 
     python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5
+
+Evaluation episodes (``--eval-episodes`` overrides, for every env): 1000 on MountainCar, 50
+elsewhere. MountainCar is very noisy: one episode's return has a standard deviation of about 12
+(the optimum is 20.7), so 50 episodes estimate a policy's expected return only to about +-1.8, 9%
+of the optimum, and the fixed 50 episodes of seeds 10000-10049 are hard ones (the DP-optimal policy
+scores 18.95 on them, 20.34 on seeds 10000-10999). With 1000 episodes the standard error is about
+0.4. The MountainCar line also gives the return of the DP's greedy policy on the same evaluation
+episodes (``benchmarks/optimum_dp.py``), the optimum measured on the same noise.
 """
 
 import argparse
+import json
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +30,7 @@ import pandas as pd
 from envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import paper_grid, run_sweep
 from sb3_rkhs.experiments.configs import ENVS
+from sb3_rkhs.experiments.grid import EVAL_SEED
 
 CONFIGS = Path(__file__).resolve().parent.parent / "zoo_configs"
 #: env -> (target kind, fraction or threshold, budget)
@@ -30,12 +40,33 @@ TARGETS = {
     "rkhs/PendulumSwingup-v0": ("final_discounted", 60.0, 1_000_000),
     "rkhs/Quadcopter-v0": ("beats_ppo_and_sac", None, None),
 }
+#: evaluation episodes per point, per env (see the module docstring)
+EVAL_EPISODES = {"rkhs/MountainCar-v0": 1000}
+DEFAULT_EVAL_EPISODES = 50
+
+
+def dp_reference(env_id: str, n_episodes: int) -> str:
+    """The DP greedy policy's mean undiscounted return on the evaluation episodes (seeds EVAL_SEED, ...)."""
+    import optimum_dp
+
+    name = {"rkhs/Toy-v0": "toy", "rkhs/MountainCar-v0": "mountaincar", "rkhs/PendulumSwingup-v0": "pendulum"}[env_id]
+    problem = optimum_dp.BUILDERS[name](*optimum_dp.DEFAULTS[name])
+    values = optimum_dp.value_iteration(problem, optimum_dp.transition_matrix(problem), 1.0)
+    returns = optimum_dp.greedy_returns(problem, values, 1.0, n_episodes, EVAL_SEED)[:, 0]
+    return f"the DP greedy policy scores {returns.mean():.2f} +- {returns.std(ddof=1) / np.sqrt(n_episodes):.2f} on the same {n_episodes} episodes"
 
 
 def curves(results: Path, env_id: str, algo: str) -> list[pd.DataFrame]:
     """The per-seed learning curves of one (env, algo) from the sweep's CSVs."""
     folder = results / {full: short for short, full in ENVS.items()}[env_id] / algo
     return [pd.read_csv(path) for path in sorted(folder.glob("seed_*.csv"))]
+
+
+def eval_episodes_of(results: Path, env_id: str) -> int:
+    """Evaluation episodes per point of the rkhs_ac runs (from the first run's status JSON)."""
+    folder = results / {full: short for short, full in ENVS.items()}[env_id] / "rkhs_ac"
+    status = json.loads(sorted(folder.glob("seed_*.json"))[0].read_text())
+    return int(status["spec"]["eval_episodes"])
 
 
 def steps_to(curve: pd.DataFrame, threshold: float) -> float:
@@ -51,12 +82,20 @@ def verdict(env_id: str, results: Path) -> str:
         return f"{env_id}: NOT RUN"
     finals = [c["return_undiscounted"].iloc[-1] for c in runs]
     disc = [c["return_discounted"].iloc[-1] for c in runs]
-    head = f"{env_id}: {len(runs)} seeds, final return {np.median(finals):.2f} (median), discounted {np.median(disc):.2f}"
+    share = ""
+    if kind == "steps_to_fraction":
+        share = f" = {np.median(finals) / REFERENCE_OPTIMA[env_id]['undiscounted']:.0%} of the optimum"
+    head = f"{env_id}: {len(runs)} seeds, final return {np.median(finals):.2f} (median{share}), discounted {np.median(disc):.2f}"
     if kind == "steps_to_fraction":
         optimum = REFERENCE_OPTIMA[env_id]["undiscounted"]
         steps = np.median([steps_to(c, value * optimum) for c in runs])
         ok = steps <= budget
-        return f"{head}; median steps to {value:.0%} of {optimum}: {steps:.0f} (target <= {budget}): {'PASS' if ok else 'FAIL'}"
+        line = (f"{head}; median steps to {value:.0%} of {optimum}: "
+                f"{steps:.0f} (target <= {budget}): {'PASS' if ok else 'FAIL'}")
+        if env_id in EVAL_EPISODES:
+            n_eval = eval_episodes_of(results, env_id)
+            line += f"\n    ({n_eval} evaluation episodes per point; {dp_reference(env_id, n_eval)})"
+        return line
     if kind == "final_discounted":
         ok = np.median(disc) >= value and all(c["steps"].iloc[-1] <= budget for c in runs)
         return f"{head}; target discounted >= {value} within {budget} steps: {'PASS' if ok else 'FAIL'}"
@@ -74,7 +113,8 @@ def main() -> None:
     parser.add_argument("--envs", default="toy,mountaincar,pendulum,quadcopter")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--results", default="results/zoo_targets")
-    parser.add_argument("--eval-episodes", type=int, default=50)
+    parser.add_argument("--eval-episodes", type=int, default=None,
+                        help=f"evaluation episodes per point (default: {EVAL_EPISODES}, else {DEFAULT_EVAL_EPISODES})")
     parser.add_argument("--evals", type=int, default=20, help="evaluation points per run")
     parser.add_argument("--quadcopter-steps", type=int, default=100_000, help="the quadcopter race's budget")
     parser.add_argument("--engine", default="process")
@@ -87,7 +127,8 @@ def main() -> None:
             algos = ["rkhs_ac", "ppo", "sac"] if env_id == "rkhs/Quadcopter-v0" else ["rkhs_ac"]
             budget = args.quadcopter_steps if env_id == "rkhs/Quadcopter-v0" else TARGETS[env_id][2]
             jobs = paper_grid([env_id], algos, args.seeds, CONFIGS, timesteps=budget,
-                              eval_every=max(1, budget // args.evals), eval_episodes=args.eval_episodes)
+                              eval_every=max(1, budget // args.evals),
+                              eval_episodes=args.eval_episodes or EVAL_EPISODES.get(env_id, DEFAULT_EVAL_EPISODES))
             run_sweep(jobs, results, engine=args.engine)
     print()
     for env_id in TARGETS:

@@ -5,6 +5,7 @@ import json
 import math
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -294,3 +295,53 @@ def test_a_controller_missing_from_algos_is_skipped_with_a_message(monkeypatch):
 
     monkeypatch.delitem(sb3_rkhs.ALGOS, "rkhs1")
     assert resolve_algos(["rkhs_ac", "rkhs1"]) == (["rkhs_ac"], ["skipping rkhs1: not in sb3_rkhs.ALGOS yet"])
+
+
+class _RandomLengthEnv(gym.Env):
+    """1-D walk that terminates when |s| > 1, so episodes of different seeds have different lengths."""
+
+    observation_space = gym.spaces.Box(-5.0, 5.0, (1,), np.float32)
+    action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.s, self.t = float(self.np_random.uniform(-0.5, 0.5)), 0
+        return np.array([self.s], dtype=np.float32), {}
+
+    def step(self, action):
+        self.s += 0.3 * float(action[0]) + float(self.np_random.normal(0.0, 0.3))
+        self.t += 1
+        reward = float(np.exp(-self.s**2))
+        return np.array([self.s], dtype=np.float32), reward, abs(self.s) > 1.0, self.t >= 30, {}
+
+
+def test_lockstep_evaluation_equals_episodes_run_one_after_another():
+    """The batched evaluation (several envs in lockstep, one predict per step) gives the returns of a
+    plain sequential loop written here, on episodes of different lengths, whatever the number of envs."""
+    from stable_baselines3 import PPO
+
+    from sb3_rkhs.experiments.curves import evaluate
+
+    model = PPO("MlpPolicy", _RandomLengthEnv(), seed=3, n_steps=64, batch_size=64)
+    gamma, seed, n = 0.9, 40, 23
+    env = _RandomLengthEnv()
+    undiscounted, discounted, lengths = [], [], []
+    for episode in range(n):
+        obs, _ = env.reset(seed=seed + episode)
+        done, total, disc, t = False, 0.0, 0.0, 0
+        while not done:
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total, disc, t = total + reward, disc + gamma**t * reward, t + 1
+            done = terminated or truncated
+        undiscounted.append(total)
+        discounted.append(disc)
+        lengths.append(t)
+    assert len(set(lengths)) > 3  # the episodes really end at different steps
+    expected = (np.mean(undiscounted), np.mean(discounted))
+    for n_envs in (1, 5, 23, 40):
+        got = evaluate(model, [_RandomLengthEnv() for _ in range(n_envs)], n, gamma, seed)
+        np.testing.assert_allclose(got, expected, rtol=1e-6)
+    np.testing.assert_allclose(evaluate(model, _RandomLengthEnv(), n, gamma, seed), expected, rtol=1e-6)
+    with pytest.raises(ValueError, match="at least one"):
+        evaluate(model, [], n, gamma, seed)

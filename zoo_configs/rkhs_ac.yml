@@ -27,14 +27,17 @@ rkhs/Toy-v0:
   sigma_init: 0.5
   sigma_decay: 0.93
 
-# MountainCar, seeds 0-4, 200k env steps, deterministic evaluation on 50 episodes every 10k steps
-# (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 16.9, 17.2, 17.6,
-# 17.9, 17.8 (median 17.61 = 85% of the DP optimum 20.71; discounted 7.58), best per seed 17.9-18.1
-# (at 110k-200k steps); 90% (18.64) is not reached: target FAIL. Median curve: 2.4 at 10k steps,
-# 11.3 at 40k, 16.4 at 60k, 17.5 at 90k, 17.9 at 110k, 17.6 at 200k. Every seed plateaus at 85-87%. 4-seed
-# probes at 30 evaluation episodes: 10 episodes per iteration with an ESS floor of 0.3 gave 67% and
-# curves that peaked then fell (17.6 -> 7.9); floors 0.6 / 0.8 gave 79% / 75%; 20 episodes and
-# 0.6, 85%; 30 episodes 88%; σ decay 0.98 or 0.97 and bandwidth_scale 0.5 / 0.7 / 1.5 were no better.
+# MountainCar, seeds 0-4, 200k env steps, deterministic evaluation on 1000 episodes every 10k steps
+# (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 18.42, 18.61, 19.15,
+# 18.91, 19.16 (median 18.91 = 91% of the DP optimum 20.71; discounted 8.32; the DP's greedy policy
+# scores 20.35 on the same 1000 episodes); steps to 90% (18.64) per seed 90k, 80k, 40k, 200k, 130k
+# (median 90k): target PASS; best per seed 18.9-19.4. About 45 s per run. Median curve: 6.9 at 20k,
+# 12.8 at 30k, 16.4 at 50k, 18.1 at 70k, 18.7 at 90k, 19.2 at 110k, 19.1 at 160k, 18.9 at 200k. Earlier measurements on 50 evaluation episodes
+# read 85% for the same config: one episode's return has a standard deviation of about 12, and the
+# 50 episodes of seeds 10000-10049 are hard ones (the DP policy scores 18.9 on them). 4-seed probes
+# (30 evaluation episodes, so only their ranking is meaningful): 10 episodes per iteration with an
+# ESS floor of 0.3 gave curves that peaked then fell (17.6 -> 7.9); floors 0.6 / 0.8 were worse than
+# 0.45; σ decay 0.98 or 0.97, bandwidth_scale 0.5 / 0.7 / 1.5 and 100 centres were no better.
 rkhs/MountainCar-v0:
   n_timesteps: 200000
   policy: 'RKHSPolicy'

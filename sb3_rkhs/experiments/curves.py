@@ -6,7 +6,7 @@ episodes included, is in ``model.num_timesteps``. Wall seconds exclude evaluatio
 """
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,32 +17,49 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 
 
-def evaluate(model: BaseAlgorithm, env: gym.Env, n_episodes: int, gamma: float, seed: int) -> tuple[float, float]:
+def evaluate(
+    model: BaseAlgorithm, envs: gym.Env | Sequence[gym.Env], n_episodes: int, gamma: float, seed: int
+) -> tuple[float, float]:
     """Mean undiscounted and discounted (γ) return of the deterministic policy from the start state.
+
+    Episode ``i`` is reset with ``seed + i``. With several envs, episodes run in lockstep, one per
+    env, and each step calls ``model.predict`` once on the batch of observations of the episodes
+    still running; the result is that of running the episodes one after the other (the same seeds
+    and actions, up to floating-point summation order in a batched ``predict``), many times faster
+    when the policy is cheap and the episodes are many. Noisy tasks need many episodes: one
+    MountainCar episode's return has a standard deviation of about 12 (a fifth of the optimum's
+    20.7), so 50 episodes estimate a policy's expected return only to ±1.8.
 
     A model trained on a ``VecNormalize`` env sees the observations normalised by its (frozen)
     running statistics, as it did in training; the returns are the env's own rewards.
 
     :param model: the trained (or training) model
-    :param env: a single, unnormalised evaluation env
-    :param n_episodes: episodes to average; episode ``i`` is reset with ``seed + i``
+    :param envs: one or several unnormalised evaluation envs of the same task
+    :param n_episodes: episodes to average
     :param gamma: discount of the discounted return
     :param seed: seed of the first episode
     """
+    envs = [envs] if isinstance(envs, gym.Env) else list(envs)
+    if not envs:
+        raise ValueError("evaluate needs at least one evaluation env")
     normalizer = model.get_vec_normalize_env()
-    undiscounted, discounted = [], []
-    for episode in range(n_episodes):
-        obs, _ = env.reset(seed=seed + episode)
-        done, total, disc, t = False, 0.0, 0.0, 0
-        while not done:
-            action, _ = model.predict(obs if normalizer is None else normalizer.normalize_obs(obs), deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += reward
-            disc += gamma**t * reward
-            t += 1
-            done = terminated or truncated
-        undiscounted.append(total)
-        discounted.append(disc)
+    undiscounted = np.zeros(n_episodes)
+    discounted = np.zeros(n_episodes)
+    for first in range(0, n_episodes, len(envs)):
+        episodes = np.arange(first, min(first + len(envs), n_episodes))
+        obs = np.stack([envs[j].reset(seed=seed + int(i))[0] for j, i in enumerate(episodes)])
+        running = np.ones(episodes.size, dtype=bool)
+        weight = 1.0
+        while np.any(running):
+            active = np.flatnonzero(running)
+            batch = obs[active] if normalizer is None else normalizer.normalize_obs(obs[active])
+            actions, _ = model.predict(batch, deterministic=True)
+            for j, action in zip(active, actions):
+                obs[j], reward, terminated, truncated, _ = envs[j].step(action)
+                undiscounted[episodes[j]] += reward
+                discounted[episodes[j]] += weight * reward
+                running[j] = not (terminated or truncated)
+            weight *= gamma
     return float(np.mean(undiscounted)), float(np.mean(discounted))
 
 
@@ -94,6 +111,7 @@ class CurveCallback(BaseCallback):
     :param seed: seed of the first evaluation episode (the same start states at every point)
     :param env_kwargs: keyword arguments of ``gym.make`` (the training env's)
     :param wrapper: wrapper applied to the evaluation env (the training env's ``env_wrapper``)
+    :param max_parallel: at most this many evaluation envs run their episodes in lockstep (see :func:`evaluate`)
     """
 
     def __init__(
@@ -105,11 +123,15 @@ class CurveCallback(BaseCallback):
         seed: int,
         env_kwargs: dict[str, Any] | None = None,
         wrapper: Callable[[gym.Env], gym.Env] | None = None,
+        max_parallel: int = 100,
     ) -> None:
         super().__init__()
-        self.eval_env = gym.make(env_id, **(env_kwargs or {}))
-        if wrapper is not None:
-            self.eval_env = wrapper(self.eval_env)
+        if max_parallel < 1:
+            raise ValueError(f"max_parallel must be a positive number of evaluation envs, got {max_parallel}")
+        self.eval_envs = []
+        for _ in range(max(1, min(n_episodes, max_parallel))):
+            env = gym.make(env_id, **(env_kwargs or {}))
+            self.eval_envs.append(env if wrapper is None else wrapper(env))
         self.eval_every = eval_every
         self.n_episodes = n_episodes
         self.gamma = gamma
@@ -125,7 +147,7 @@ class CurveCallback(BaseCallback):
     def record(self) -> None:
         """Evaluate now and append the point (replacing a point already taken at the same step count)."""
         t0 = time.perf_counter()
-        u, d = evaluate(self.model, self.eval_env, self.n_episodes, self.gamma, self.seed)
+        u, d = evaluate(self.model, self.eval_envs, self.n_episodes, self.gamma, self.seed)
         self._eval_seconds += time.perf_counter() - t0
         curve = self.curve
         if curve.steps and curve.steps[-1] == self.model.num_timesteps:
