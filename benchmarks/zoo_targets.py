@@ -15,7 +15,7 @@ Evaluation episodes (``--eval-episodes`` overrides, for every env): 1000 on Moun
 elsewhere. MountainCar is very noisy: one episode's return has a standard deviation of about 12
 (the optimum is 20.7), so 50 episodes estimate a policy's expected return only to about +-1.8, 9%
 of the optimum, and the fixed 50 episodes of seeds 10000-10049 are hard ones (the DP-optimal policy
-scores 18.95 on them, 20.34 on seeds 10000-10999). With 1000 episodes the standard error is about
+scores 18.9 on them, 20.35 on seeds 10000-10999). With 1000 episodes the standard error is about
 0.4. The MountainCar line also gives the return of the DP's greedy policy on the same evaluation
 episodes (``benchmarks/optimum_dp.py``), the optimum measured on the same noise.
 """

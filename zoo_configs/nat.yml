@@ -6,7 +6,18 @@
 # 100 Pendulum and Quadcopter), the same samples per iteration (n_episodes), the same line-search
 # grid (step_size, n_step_candidates) and the same σ schedule (sigma_init, sigma_decay). Keys other than n_timesteps, n_envs, env_kwargs, normalize,
 # env_wrapper and callback go to the constructor (see its docstring).
+#
+# The "measured" comment above each entry is written from the paper sweep's results (its commands are
+# in the README, "Paper reproduction") by
+#   python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
+# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs were
+# evaluated on the 50 episodes of seeds 10000-10049, hard ones: the DP-optimal policy scores 18.9 on
+# them (91% of the optimum 20.71), so the percentages there understate every controller alike.
 
+# rkhs/Toy-v0 measured (results/paper/toy/nat): seeds 0-9; 10k env steps, deterministic evaluation
+# on 10 episodes every 200 steps: final returns 16.94, 16.80, 16.98, 16.93, 16.99, 14.93, 15.29,
+# 12.17, 16.97, 16.96 (median 16.94 = 100% of the DP optimum 16.9; discounted 15.23). Median curve:
+# 3.8 at 200, 12.7 at 2k, 15.8 at 4k, 16.7 at 6k, 16.8 at 8k, 16.9 at 10k.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ParametricPolicy'
@@ -19,6 +30,10 @@ rkhs/Toy-v0:
   sigma_decay: 0.93
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
+# rkhs/MountainCar-v0 measured (results/paper/mountaincar/nat): seeds 0-9; 200k env steps,
+# deterministic evaluation on 50 episodes every 10k steps: final returns 9.18, 15.52, 14.38, 11.72,
+# 7.54, 16.43, 15.69, 15.63, 5.93, 15.96 (median 14.95 = 72% of the DP optimum 20.71; discounted
+# 6.41). Median curve: 0.4 at 10k, 5.5 at 50k, 9.9 at 90k, 11.7 at 120k, 12.6 at 160k, 15.0 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50
@@ -33,6 +48,10 @@ rkhs/MountainCar-v0:
   n_step_candidates: 50
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
+# rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/nat): seeds 0-2; 100k env steps,
+# deterministic evaluation on 20 episodes every 10k steps: final returns 223.58, 222.22, 234.17
+# (median 223.58 = 61% of the DP optimum 368.8; discounted 42.29). Median curve: 34.1 at 12k, 159.1
+# at 36k, 180.4 at 48k, 205.5 at 72k, 213.4 at 84k, 223.6 at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_centres: 100
@@ -46,6 +65,10 @@ rkhs/PendulumSwingup-v0:
   n_step_candidates: 50
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
+# rkhs/Quadcopter-v0 measured (results/paper/quadcopter/nat): seeds 0-4; 30k env steps,
+# deterministic evaluation on 10 episodes every 3k steps: final returns 29.82, 30.04, 32.08, 29.94,
+# 30.38 (median 30.04; discounted 21.53). Median curve: 3.3 at 3k, 14.2 at 9k, 22.8 at 15k, 25.4 at
+# 18k, 28.6 at 24k, 30.0 at 30k.
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
   n_centres: 100

@@ -6,7 +6,18 @@
 # 100 Pendulum and Quadcopter), the same samples per iteration (n_episodes), the same line-search
 # grid (step_size, n_step_candidates) and the same σ schedule (sigma_init, sigma_decay). Keys other than n_timesteps, n_envs, env_kwargs, normalize,
 # env_wrapper and callback go to the constructor (see its docstring).
+#
+# The "measured" comment above each entry is written from the paper sweep's results (its commands are
+# in the README, "Paper reproduction") by
+#   python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
+# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs were
+# evaluated on the 50 episodes of seeds 10000-10049, hard ones: the DP-optimal policy scores 18.9 on
+# them (91% of the optimum 20.71), so the percentages there understate every controller alike.
 
+# rkhs/Toy-v0 measured (results/paper/toy/parac): seeds 0-9; 10k env steps, deterministic evaluation
+# on 10 episodes every 200 steps: final returns 16.89, 17.00, 16.67, 16.97, 16.96, 16.96, 16.96,
+# 16.92, 16.60, 16.71 (median 16.94 = 100% of the DP optimum 16.9; discounted 15.23). Median curve:
+# 4.7 at 200, 15.8 at 2k, 16.5 at 4k, 16.8 at 6k, 16.9 at 8k, 16.9 at 10k.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ParametricPolicy'
@@ -19,6 +30,11 @@ rkhs/Toy-v0:
   sigma_decay: 0.93
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
+# rkhs/MountainCar-v0 measured (results/paper/mountaincar/parac): seeds 0-9; 200k env steps,
+# deterministic evaluation on 50 episodes every 10k steps: final returns 16.49, 16.76, 17.92, 16.35,
+# 17.64, 15.57, 16.40, 18.16, 13.19, 16.02 (median 16.44 = 79% of the DP optimum 20.71; discounted
+# 7.11). Median curve: 1.6 at 10k, 14.0 at 50k, 15.0 at 90k, 16.9 at 120k, 16.0 at 160k, 16.4 at
+# 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50
@@ -33,6 +49,10 @@ rkhs/MountainCar-v0:
   n_step_candidates: 50
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
+# rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/parac): seeds 0-2; 100k env steps,
+# deterministic evaluation on 20 episodes every 10k steps: final returns 196.64, 201.26, 215.25
+# (median 201.26 = 55% of the DP optimum 368.8; discounted 33.18). Median curve: 91.3 at 12k, 145.4
+# at 36k, 157.3 at 48k, 185.2 at 72k, 196.6 at 84k, 201.3 at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_centres: 100
@@ -46,6 +66,10 @@ rkhs/PendulumSwingup-v0:
   n_step_candidates: 50
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
+# rkhs/Quadcopter-v0 measured (results/paper/quadcopter/parac): seeds 0-4; 30k env steps,
+# deterministic evaluation on 10 episodes every 3k steps: final returns 31.17, 36.07, 32.57, 0.01,
+# 35.94 (median 32.57; discounted 23.94). Median curve: 1.4 at 3k, 29.7 at 9k, 32.0 at 15k, 31.3 at
+# 18k, 32.6 at 24k, 32.6 at 30k.
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
   n_centres: 100

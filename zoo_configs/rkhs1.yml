@@ -7,7 +7,18 @@
 # grid (step_size, n_step_candidates) and the same σ schedule (sigma_init, sigma_decay; RKHS1's
 # temperature follows it relative to sigma_init). Keys other than n_timesteps, n_envs, env_kwargs, normalize,
 # env_wrapper and callback go to the constructor (see its docstring).
+#
+# The "measured" comment above each entry is written from the paper sweep's results (its commands are
+# in the README, "Paper reproduction") by
+#   python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
+# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs were
+# evaluated on the 50 episodes of seeds 10000-10049, hard ones: the DP-optimal policy scores 18.9 on
+# them (91% of the optimum 20.71), so the percentages there understate every controller alike.
 
+# rkhs/Toy-v0 measured (results/paper/toy/rkhs1): seeds 0-9; 10k env steps, deterministic evaluation
+# on 10 episodes every 200 steps: final returns 14.85, 16.09, 15.89, 14.83, 15.44, 15.26, 15.71,
+# 14.92, 15.08, 16.09 (median 15.35 = 91% of the DP optimum 16.9; discounted 13.75). Median curve:
+# 8.1 at 200, 14.0 at 2k, 14.4 at 4k, 14.8 at 6k, 15.4 at 8k, 15.3 at 10k.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ExpFamilyPolicy'
@@ -21,6 +32,10 @@ rkhs/Toy-v0:
   sigma_decay: 0.93
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
+# rkhs/MountainCar-v0 measured (results/paper/mountaincar/rkhs1): seeds 0-2; 200k env steps,
+# deterministic evaluation on 50 episodes every 10k steps: final returns 14.86, 13.11, 4.85 (median
+# 13.11 = 63% of the DP optimum 20.71; discounted 5.57). Median curve: 1.5 at 10k, 2.6 at 50k, 7.1
+# at 90k, 9.1 at 120k, 11.6 at 160k, 13.1 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ExpFamilyPolicy'
   max_centres: 50
@@ -37,6 +52,7 @@ rkhs/MountainCar-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # The paper abandoned RKHS1 on the pendulum for the cost of acting; it runs, slowly.
+# rkhs/PendulumSwingup-v0 measured: no finished run in results/paper/pendulum/rkhs1
 rkhs/PendulumSwingup-v0:
   policy: 'ExpFamilyPolicy'
   max_centres: 100

@@ -1,0 +1,133 @@
+"""Print the measured-curve comment of each zoo config entry from a sweep's results.
+
+Every entry of ``zoo_configs/*.yml`` carries a comment with the learning curve it produced. This
+script writes that comment from the tidy CSVs and status JSONs of a sweep (the runner's results
+folder), so the figures in the YAML are the measured ones: seeds, env steps, evaluation episodes,
+the per-seed final undiscounted returns, their median as a share of the DP optimum
+(``envs.REFERENCE_OPTIMA``) and the median curve at a few points.
+
+    python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1
+    python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
+
+``--write`` puts each block right above its entry in ``zoo_configs/<algo>.yml``, replacing the block
+that a previous ``--write`` put there (it starts with ``# <env id> measured:`` and runs to the
+entry); other comments are kept.
+"""
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from envs import REFERENCE_OPTIMA
+from sb3_rkhs.experiments.configs import ENVS
+
+
+def read_runs(folder: Path) -> list[tuple[dict, np.ndarray, np.ndarray, np.ndarray]]:
+    """(spec, steps, undiscounted, discounted) of every finished run in one (env, algo) folder."""
+    runs = []
+    for status_path in sorted(folder.glob("seed_*.json")):
+        status = json.loads(status_path.read_text())
+        csv_path = status_path.with_suffix(".csv")
+        if status.get("state") != "done" or not csv_path.is_file():
+            continue
+        with csv_path.open() as f:
+            rows = list(csv.DictReader(f))
+        steps = np.array([int(r["steps"]) for r in rows])
+        runs.append((status, steps, np.array([float(r["return_undiscounted"]) for r in rows]),
+                     np.array([float(r["return_discounted"]) for r in rows])))
+    return runs
+
+
+def _seeds(seeds: list[int]) -> str:
+    if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 2:
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
+def _k(steps: int) -> str:
+    return f"{steps // 1000}k" if steps >= 1000 else str(steps)
+
+
+def comment(env_id: str, runs: list, source: str, points: int = 6) -> str:
+    """The comment block of one entry (lines starting with ``#``).
+
+    :param env_id: the entry's env id
+    :param runs: the entry's finished runs, from :func:`read_runs`
+    :param source: where the runs are (printed in the block)
+    :param points: points of the median curve to quote
+    """
+    spec = runs[0][0]["spec"]
+    seeds = sorted(r[0]["seed"] for r in runs)
+    finals = [r[2][-1] for r in runs]
+    median = float(np.median(finals))
+    optimum = REFERENCE_OPTIMA.get(env_id, {}).get("undiscounted")
+    share = f" = {median / optimum:.0%} of the DP optimum {optimum}" if optimum else ""
+    text = (f"{env_id} measured ({source}): seeds {_seeds(seeds)}; {_k(int(runs[0][1][-1]))} env steps, deterministic "
+            f"evaluation on {spec['eval_episodes']} episodes every {_k(spec['eval_every'])} steps: final returns "
+            f"{', '.join(f'{v:.2f}' for v in finals)} (median {median:.2f}{share}; discounted "
+            f"{np.median([r[3][-1] for r in runs]):.2f}).")
+    lengths = {len(r[1]) for r in runs}
+    if len(lengths) == 1:
+        steps = runs[0][1]
+        curve = np.median([r[2] for r in runs], axis=0)
+        picks = np.unique(np.linspace(1, len(steps) - 1, min(points, len(steps) - 1)).round().astype(int))
+        text += " Median curve: " + ", ".join(f"{curve[i]:.1f} at {_k(int(steps[i]))}" for i in picks) + "."
+    return wrap(text)
+
+
+def wrap(text: str, width: int = 100) -> str:
+    """``text`` as ``#`` comment lines of at most ``width`` characters."""
+    lines, line = [], "#"
+    for word in text.split():
+        if len(line) + 1 + len(word) > width:
+            lines.append(line)
+            line = "#"
+        line += " " + word
+    return "\n".join([*lines, line])
+
+
+def write_blocks(path: Path, blocks: dict[str, str]) -> None:
+    """Put ``blocks[env_id]`` right above the entry ``env_id:`` of the YAML file, replacing an old block."""
+    out, skipping = [], False
+    for line in path.read_text().splitlines():
+        key = line[:-1] if line.endswith(":") and not line.startswith((" ", "#")) else None
+        if any(line.startswith(f"# {env} measured") for env in blocks):
+            skipping = True
+        if key is not None:
+            skipping = False
+            if key in blocks:
+                out.extend(blocks[key].splitlines())
+        if not skipping:
+            out.append(line)
+    path.write_text("\n".join(out) + "\n")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--results", default="results/paper")
+    parser.add_argument("--algos", default="rkhs_ac,para,nat,parac,rkhs1")
+    parser.add_argument("--envs", default=",".join(ENVS))
+    parser.add_argument("--configs", default=str(Path(__file__).resolve().parent.parent / "zoo_configs"))
+    parser.add_argument("--write", action="store_true", help="write the blocks into the algorithms' YAML files")
+    args = parser.parse_args()
+    for algo in args.algos.split(","):
+        print(f"## {algo}")
+        blocks = {}
+        for short in args.envs.split(","):
+            env_id = ENVS[short]
+            runs = read_runs(Path(args.results) / short / algo)
+            if runs:
+                blocks[env_id] = comment(env_id, runs, f"{args.results}/{short}/{algo}")
+            else:
+                blocks[env_id] = f"# {env_id} measured: no finished run in {args.results}/{short}/{algo}"
+            print(blocks[env_id])
+        if args.write:
+            write_blocks(Path(args.configs) / f"{algo}.yml", blocks)
+        print()
+
+
+if __name__ == "__main__":
+    main()
