@@ -3,6 +3,7 @@ resume and atomic writes, and the report's numbers against hand-computed values.
 
 import json
 import math
+import os
 from pathlib import Path
 
 import gymnasium as gym
@@ -345,3 +346,74 @@ def test_lockstep_evaluation_equals_episodes_run_one_after_another():
     np.testing.assert_allclose(evaluate(model, _RandomLengthEnv(), n, gamma, seed), expected, rtol=1e-6)
     with pytest.raises(ValueError, match="at least one"):
         evaluate(model, [], n, gamma, seed)
+
+
+def _descendants(root: int, depth: int = 99) -> set[int]:
+    """PIDs of the live descendants of ``root`` down to ``depth`` generations (from /proc)."""
+    parents = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if fields[0] != "Z":
+                parents[int(entry.name)] = int(fields[1])
+    found, frontier = set(), {root}
+    for _ in range(depth):
+        frontier = {pid for pid, parent in parents.items() if parent in frontier} - found
+        found |= frontier
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the process tree from /proc")
+def test_sigterm_stops_the_sweep_and_its_workers(tmp_path):
+    """kill <driver> used to leave the pool's workers (children of the fork server) training on."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    (tmp_path / "configs").mkdir()
+    (tmp_path / "configs" / "rkhs_ac.yml").write_text(
+        f"{TOY}:\n  n_timesteps: 100000000\n  policy: 'RKHSPolicy'\n  max_centres: 5\n  n_episodes: 4\n"
+    )
+    script = (
+        "from pathlib import Path\n"
+        "from sb3_rkhs.experiments import paper_grid, run_sweep\n"
+        f"jobs = paper_grid(['{TOY}'], ['rkhs_ac'], 2, Path(r'{tmp_path / 'configs'}'), eval_every=10**9, eval_episodes=1)\n"
+        f"run_sweep(jobs, Path(r'{tmp_path / 'results'}'), workers=2)\n"
+    )
+    driver = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline, tree = time.time() + 120, set()
+        while time.time() < deadline and driver.poll() is None:
+            tree = _descendants(driver.pid)
+            workers = tree - _descendants(driver.pid, depth=1)  # the fork server's children
+            if len(workers) >= 2:
+                break
+            time.sleep(0.5)
+        assert driver.poll() is None, driver.stderr.read().decode()
+        assert len(workers) >= 2, f"the workers did not start: {tree}"
+        time.sleep(3)  # let them get into their runs
+        driver.send_signal(signal.SIGTERM)
+        assert driver.wait(timeout=60) == 128 + signal.SIGTERM
+        deadline = time.time() + 20
+        while time.time() < deadline and any(_alive(pid) for pid in workers):
+            time.sleep(0.2)
+        assert not [pid for pid in workers if _alive(pid)], "workers still running after the sweep was killed"
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+        for pid in _descendants(driver.pid) | tree:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except (OSError, ProcessLookupError):
+                pass

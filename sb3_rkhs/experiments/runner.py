@@ -17,7 +17,9 @@ import json
 import multiprocessing
 import os
 import platform
+import signal
 import tempfile
+import threading
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator
@@ -316,14 +318,19 @@ def run_sweep(
         return summary
     log(f"running {len(pending)} runs with engine {engine} ({workers if address is None else 'cluster'} workers)")
     runner = _run_process if engine == "process" else _run_ray
-    for k, result in enumerate(runner(pending, workers, address), start=1):
-        record(results, result)
-        if result.state == "done":
-            summary.done += 1
-        else:
-            summary.failed += 1
-            summary.failures.append(result.job.name)
-        log(_progress_line(result, k, len(pending)))
+    finished = runner(pending, workers, address)
+    with _sigterm_raises():
+        try:
+            for k, result in enumerate(finished, start=1):
+                record(results, result)
+                if result.state == "done":
+                    summary.done += 1
+                else:
+                    summary.failed += 1
+                    summary.failures.append(result.job.name)
+                log(_progress_line(result, k, len(pending)))
+        finally:
+            finished.close()  # an interruption outside the generator still stops the workers
     log(f"sweep: {summary.done} done, {summary.failed} failed, {summary.skipped} skipped (results in {results})")
     return summary
 
@@ -349,9 +356,50 @@ def _run_process(jobs: list[Job], workers: int, address: str | None) -> Iterator
                 except Exception as exc:  # the worker died (BrokenProcessPool) or the result did not pickle
                     result = failed(futures[future], exc)
                 yield result
-        except BaseException:  # interrupted: finished runs are recorded; drop the queued ones
+        except BaseException:  # interrupted: finished runs are recorded; drop the queued ones, stop the running ones
+            workers = dict(getattr(pool, "_processes", None) or {})  # shutdown() forgets them
             pool.shutdown(wait=False, cancel_futures=True)
+            _terminate_workers(workers)
             raise
+
+
+def _terminate_workers(workers: dict[int, Any]) -> None:
+    """Terminate the pool's worker processes (their runs are lost and stay unrecorded, so a rerun retries them).
+
+    ``shutdown`` does not stop a worker in the middle of a job, and the workers are children of the
+    fork server, not of this process, so they would otherwise train on to the end of their run after
+    the sweep was stopped. Python 3.14 has ``ProcessPoolExecutor.terminate_workers``; before it the
+    pool's ``_processes`` map (taken before ``shutdown``, which clears it) is the only handle on them.
+
+    :param workers: the pool's ``_processes`` map (pid -> process) from before ``shutdown``
+    """
+    for process in workers.values():
+        if process.is_alive():
+            process.terminate()
+    for process in workers.values():
+        process.join(timeout=5)
+
+
+@contextlib.contextmanager
+def _sigterm_raises() -> Iterator[None]:
+    """Turn SIGTERM into ``SystemExit`` while the sweep runs, so that ``kill`` stops it cleanly.
+
+    Python's default SIGTERM action ends the process at once, skipping the ``finally`` and ``except``
+    blocks that stop the workers. Only the main thread may set signal handlers; elsewhere this does
+    nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, frame: object) -> None:
+        raise SystemExit(128 + signum)
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _run_ray(jobs: list[Job], workers: int, address: str | None) -> Iterator[RunResult]:
