@@ -67,7 +67,7 @@ def comment(env_id: str, runs: list, source: str, points: int = 6) -> str:
     share = f" = {median / optimum:.0%} of the DP optimum {optimum}" if optimum else ""
     text = (f"{env_id} measured ({source}): seeds {_seeds(seeds)}; {_k(int(runs[0][1][-1]))} env steps, deterministic "
             f"evaluation on {spec['eval_episodes']} episodes every {_k(spec['eval_every'])} steps: final returns "
-            f"{', '.join(f'{v:.2f}' for v in finals)} (median {median:.2f}{share}; discounted "
+            f"{', '.join(f'{v:.2f}' for v in finals)} (mean {np.mean(finals):.2f}, median {median:.2f}{share}; discounted "
             f"{np.median([r[3][-1] for r in runs]):.2f}).")
     lengths = {len(r[1]) for r in runs}
     if len(lengths) == 1:

@@ -30,7 +30,7 @@ def test_blocks_quote_the_runs_and_replace_the_previous_block(tmp_path):
     text = " ".join(line[2:] for line in block.splitlines())
     assert all(line.startswith("# ") and len(line) <= 100 for line in block.splitlines())
     assert "seeds 0, 1; 2k env steps" in text and "7 episodes every 1k steps" in text
-    assert "final returns 10.00, 14.00 (median 12.00 = 71% of the DP optimum 16.9; discounted 6.00)" in text
+    assert "final returns 10.00, 14.00 (mean 12.00, median 12.00 = 71% of the DP optimum 16.9; discounted 6.00)" in text
     assert "Median curve: 6.0 at 1k, 12.0 at 2k." in text
 
     config = tmp_path / "para.yml"

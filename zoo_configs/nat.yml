@@ -16,8 +16,8 @@
 
 # rkhs/Toy-v0 measured (results/paper/toy/nat): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 16.94, 16.80, 16.98, 16.93, 16.99, 14.93, 15.29,
-# 12.17, 16.97, 16.96 (median 16.94 = 100% of the DP optimum 16.9; discounted 15.23). Median curve:
-# 3.8 at 200, 12.7 at 2k, 15.8 at 4k, 16.7 at 6k, 16.8 at 8k, 16.9 at 10k.
+# 12.17, 16.97, 16.96 (mean 16.10, median 16.94 = 100% of the DP optimum 16.9; discounted 15.23).
+# Median curve: 3.8 at 200, 12.7 at 2k, 15.8 at 4k, 16.7 at 6k, 16.8 at 8k, 16.9 at 10k.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ParametricPolicy'
@@ -32,8 +32,9 @@ rkhs/Toy-v0:
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/nat): seeds 0-9; 200k env steps,
 # deterministic evaluation on 50 episodes every 10k steps: final returns 9.18, 15.52, 14.38, 11.72,
-# 7.54, 16.43, 15.69, 15.63, 5.93, 15.96 (median 14.95 = 72% of the DP optimum 20.71; discounted
-# 6.41). Median curve: 0.4 at 10k, 5.5 at 50k, 9.9 at 90k, 11.7 at 120k, 12.6 at 160k, 15.0 at 200k.
+# 7.54, 16.43, 15.69, 15.63, 5.93, 15.96 (mean 12.80, median 14.95 = 72% of the DP optimum 20.71;
+# discounted 6.41). Median curve: 0.4 at 10k, 5.5 at 50k, 9.9 at 90k, 11.7 at 120k, 12.6 at 160k,
+# 15.0 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50
@@ -50,8 +51,8 @@ rkhs/MountainCar-v0:
 
 # rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/nat): seeds 0-2; 100k env steps,
 # deterministic evaluation on 20 episodes every 10k steps: final returns 223.58, 222.22, 234.17
-# (median 223.58 = 61% of the DP optimum 368.8; discounted 42.29). Median curve: 34.1 at 12k, 159.1
-# at 36k, 180.4 at 48k, 205.5 at 72k, 213.4 at 84k, 223.6 at 100k.
+# (mean 226.66, median 223.58 = 61% of the DP optimum 368.8; discounted 42.29). Median curve: 34.1
+# at 12k, 159.1 at 36k, 180.4 at 48k, 205.5 at 72k, 213.4 at 84k, 223.6 at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_centres: 100
@@ -67,8 +68,8 @@ rkhs/PendulumSwingup-v0:
 
 # rkhs/Quadcopter-v0 measured (results/paper/quadcopter/nat): seeds 0-4; 30k env steps,
 # deterministic evaluation on 10 episodes every 3k steps: final returns 29.82, 30.04, 32.08, 29.94,
-# 30.38 (median 30.04; discounted 21.53). Median curve: 3.3 at 3k, 14.2 at 9k, 22.8 at 15k, 25.4 at
-# 18k, 28.6 at 24k, 30.0 at 30k.
+# 30.38 (mean 30.45, median 30.04; discounted 21.53). Median curve: 3.3 at 3k, 14.2 at 9k, 22.8 at
+# 15k, 25.4 at 18k, 28.6 at 24k, 30.0 at 30k.
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
   n_centres: 100

@@ -16,8 +16,8 @@
 
 # rkhs/Toy-v0 measured (results/paper/toy/para): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 16.65, 17.00, 16.87, 16.95, 16.97, 16.93, 16.93,
-# 16.97, 16.85, 16.91 (median 16.93 = 100% of the DP optimum 16.9; discounted 15.22). Median curve:
-# 6.6 at 200, 15.9 at 2k, 16.7 at 4k, 16.9 at 6k, 16.9 at 8k, 16.9 at 10k.
+# 16.97, 16.85, 16.91 (mean 16.90, median 16.93 = 100% of the DP optimum 16.9; discounted 15.22).
+# Median curve: 6.6 at 200, 15.9 at 2k, 16.7 at 4k, 16.9 at 6k, 16.9 at 8k, 16.9 at 10k.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ParametricPolicy'
@@ -32,9 +32,9 @@ rkhs/Toy-v0:
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/para): seeds 0-9; 200k env steps,
 # deterministic evaluation on 50 episodes every 10k steps: final returns 16.93, 1.89, 18.03, 16.60,
-# 17.89, 14.06, 15.78, 17.75, 12.37, 14.97 (median 16.19 = 78% of the DP optimum 20.71; discounted
-# 6.89). Median curve: 1.7 at 10k, 13.8 at 50k, 13.9 at 90k, 15.7 at 120k, 15.0 at 160k, 16.2 at
-# 200k.
+# 17.89, 14.06, 15.78, 17.75, 12.37, 14.97 (mean 14.63, median 16.19 = 78% of the DP optimum 20.71;
+# discounted 6.89). Median curve: 1.7 at 10k, 13.8 at 50k, 13.9 at 90k, 15.7 at 120k, 15.0 at 160k,
+# 16.2 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50
@@ -51,8 +51,8 @@ rkhs/MountainCar-v0:
 
 # rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/para): seeds 0-2; 100k env steps,
 # deterministic evaluation on 20 episodes every 10k steps: final returns 192.49, 186.71, 206.08
-# (median 192.49 = 52% of the DP optimum 368.8; discounted 29.45). Median curve: 67.2 at 12k, 143.1
-# at 36k, 160.4 at 48k, 185.3 at 72k, 183.1 at 84k, 192.5 at 100k.
+# (mean 195.09, median 192.49 = 52% of the DP optimum 368.8; discounted 29.45). Median curve: 67.2
+# at 12k, 143.1 at 36k, 160.4 at 48k, 185.3 at 72k, 183.1 at 84k, 192.5 at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_centres: 100
@@ -68,8 +68,8 @@ rkhs/PendulumSwingup-v0:
 
 # rkhs/Quadcopter-v0 measured (results/paper/quadcopter/para): seeds 0-4; 30k env steps,
 # deterministic evaluation on 10 episodes every 3k steps: final returns 33.59, 34.75, 33.99, 34.39,
-# 35.27 (median 34.39; discounted 25.15). Median curve: 12.5 at 3k, 29.6 at 9k, 32.3 at 15k, 32.8 at
-# 18k, 33.9 at 24k, 34.4 at 30k.
+# 35.27 (mean 34.40, median 34.39; discounted 25.15). Median curve: 12.5 at 3k, 29.6 at 9k, 32.3 at
+# 15k, 32.8 at 18k, 33.9 at 24k, 34.4 at 30k.
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
   n_centres: 100

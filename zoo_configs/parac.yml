@@ -16,8 +16,8 @@
 
 # rkhs/Toy-v0 measured (results/paper/toy/parac): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 16.89, 17.00, 16.67, 16.97, 16.96, 16.96, 16.96,
-# 16.92, 16.60, 16.71 (median 16.94 = 100% of the DP optimum 16.9; discounted 15.23). Median curve:
-# 4.7 at 200, 15.8 at 2k, 16.5 at 4k, 16.8 at 6k, 16.9 at 8k, 16.9 at 10k.
+# 16.92, 16.60, 16.71 (mean 16.86, median 16.94 = 100% of the DP optimum 16.9; discounted 15.23).
+# Median curve: 4.7 at 200, 15.8 at 2k, 16.5 at 4k, 16.8 at 6k, 16.9 at 8k, 16.9 at 10k.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ParametricPolicy'
@@ -32,9 +32,9 @@ rkhs/Toy-v0:
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/parac): seeds 0-9; 200k env steps,
 # deterministic evaluation on 50 episodes every 10k steps: final returns 16.49, 16.76, 17.92, 16.35,
-# 17.64, 15.57, 16.40, 18.16, 13.19, 16.02 (median 16.44 = 79% of the DP optimum 20.71; discounted
-# 7.11). Median curve: 1.6 at 10k, 14.0 at 50k, 15.0 at 90k, 16.9 at 120k, 16.0 at 160k, 16.4 at
-# 200k.
+# 17.64, 15.57, 16.40, 18.16, 13.19, 16.02 (mean 16.45, median 16.44 = 79% of the DP optimum 20.71;
+# discounted 7.11). Median curve: 1.6 at 10k, 14.0 at 50k, 15.0 at 90k, 16.9 at 120k, 16.0 at 160k,
+# 16.4 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50
@@ -51,8 +51,8 @@ rkhs/MountainCar-v0:
 
 # rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/parac): seeds 0-2; 100k env steps,
 # deterministic evaluation on 20 episodes every 10k steps: final returns 196.64, 201.26, 215.25
-# (median 201.26 = 55% of the DP optimum 368.8; discounted 33.18). Median curve: 91.3 at 12k, 145.4
-# at 36k, 157.3 at 48k, 185.2 at 72k, 196.6 at 84k, 201.3 at 100k.
+# (mean 204.38, median 201.26 = 55% of the DP optimum 368.8; discounted 33.18). Median curve: 91.3
+# at 12k, 145.4 at 36k, 157.3 at 48k, 185.2 at 72k, 196.6 at 84k, 201.3 at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_centres: 100
@@ -68,8 +68,8 @@ rkhs/PendulumSwingup-v0:
 
 # rkhs/Quadcopter-v0 measured (results/paper/quadcopter/parac): seeds 0-4; 30k env steps,
 # deterministic evaluation on 10 episodes every 3k steps: final returns 31.17, 36.07, 32.57, 0.01,
-# 35.94 (median 32.57; discounted 23.94). Median curve: 1.4 at 3k, 29.7 at 9k, 32.0 at 15k, 31.3 at
-# 18k, 32.6 at 24k, 32.6 at 30k.
+# 35.94 (mean 27.15, median 32.57; discounted 23.94). Median curve: 1.4 at 3k, 29.7 at 9k, 32.0 at
+# 15k, 31.3 at 18k, 32.6 at 24k, 32.6 at 30k.
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
   n_centres: 100

@@ -17,8 +17,8 @@
 
 # rkhs/Toy-v0 measured (results/paper/toy/rkhs1): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 14.85, 16.09, 15.89, 14.83, 15.44, 15.26, 15.71,
-# 14.92, 15.08, 16.09 (median 15.35 = 91% of the DP optimum 16.9; discounted 13.75). Median curve:
-# 8.1 at 200, 14.0 at 2k, 14.4 at 4k, 14.8 at 6k, 15.4 at 8k, 15.3 at 10k.
+# 14.92, 15.08, 16.09 (mean 15.42, median 15.35 = 91% of the DP optimum 16.9; discounted 13.75).
+# Median curve: 8.1 at 200, 14.0 at 2k, 14.4 at 4k, 14.8 at 6k, 15.4 at 8k, 15.3 at 10k.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ExpFamilyPolicy'
@@ -33,9 +33,9 @@ rkhs/Toy-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/rkhs1): seeds 0-2; 200k env steps,
-# deterministic evaluation on 50 episodes every 10k steps: final returns 14.86, 13.11, 4.85 (median
-# 13.11 = 63% of the DP optimum 20.71; discounted 5.57). Median curve: 1.5 at 10k, 2.6 at 50k, 7.1
-# at 90k, 9.1 at 120k, 11.6 at 160k, 13.1 at 200k.
+# deterministic evaluation on 50 episodes every 10k steps: final returns 14.86, 13.11, 4.85 (mean
+# 10.94, median 13.11 = 63% of the DP optimum 20.71; discounted 5.57). Median curve: 1.5 at 10k, 2.6
+# at 50k, 7.1 at 90k, 9.1 at 120k, 11.6 at 160k, 13.1 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ExpFamilyPolicy'
   max_centres: 50

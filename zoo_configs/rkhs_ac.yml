@@ -13,10 +13,11 @@
 # Centre budgets and gamma are the paper's; the horizons are set by the envs' registration.
 
 # Measured with `python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5` (every env step
-# counted; deterministic evaluation on 50 episodes at 20 points per run; optimum = fine-grid DP).
+# counted; deterministic evaluation at 20 points per run, on 50 episodes, 1000 on MountainCar;
+# optimum = fine-grid DP of benchmarks/optimum_dp.py).
 
-# Toy, seeds 0-4, 10k steps: median final return 16.84 (99.6% of 16.90), discounted 15.14;
-# median steps to 95% of the optimum 3600 (target <= 10k: PASS).
+# Toy, seeds 0-4, 10k steps: final returns 16.80, 16.84, 16.82, 16.87, 16.85 (mean 16.83, median
+# 16.84 = 99.6% of 16.90), discounted 15.14; median steps to 95% of the optimum 3600 (target <= 10k: PASS).
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
@@ -28,8 +29,8 @@ rkhs/Toy-v0:
   sigma_decay: 0.93
 
 # MountainCar, seeds 0-4, 200k env steps, deterministic evaluation on 1000 episodes every 10k steps
-# (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 18.42, 18.61, 19.15,
-# 18.91, 19.16 (median 18.91 = 91% of the DP optimum 20.71; discounted 8.32; the DP's greedy policy
+# (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 18.41, 18.61, 19.15,
+# 18.91, 19.16 (mean 18.85, median 18.91 = 91% of the DP optimum 20.71; discounted 8.32; the DP's greedy policy
 # scores 20.35 on the same 1000 episodes); steps to 90% (18.64) per seed 90k, 80k, 40k, 200k, 130k
 # (median 90k): target PASS; best per seed 18.9-19.4. About 45 s per run. Median curve: 6.9 at 20k,
 # 12.8 at 30k, 16.4 at 50k, 18.1 at 70k, 18.7 at 90k, 19.2 at 110k, 19.1 at 160k, 18.9 at 200k. Earlier measurements on 50 evaluation episodes
@@ -53,8 +54,8 @@ rkhs/MountainCar-v0:
 
 # PendulumSwingup, seeds 0-4, 1M env steps, deterministic evaluation on 50 episodes every 52k steps
 # (python benchmarks/zoo_targets.py --envs pendulum --seeds 5): final discounted returns 64.3, 63.8,
-# 63.1, 58.4, 64.8 (median 63.81 = 89% of the DP optimum 71.7; undiscounted median 355.5 = 96% of
-# 368.8): target (>= 60 discounted) PASS. 370-550 s per run. Median discounted curve: 26.7 at 52k,
+# 63.1, 58.4, 64.8 (mean 62.90, median 63.81 = 89% of the DP optimum 71.7; undiscounted mean 354.1,
+# median 355.5 = 96% of 368.8): target (>= 60 discounted) PASS. 370-550 s per run. Median discounted curve: 26.7 at 52k,
 # 41.5 at 208k, 54.0 at 416k, 59.1 at 520k, 61.9 at 728k, 63.8 at 1M (still rising slowly).
 # Single-seed probes (seed 0, 10 evaluation episodes): the default tolerance (1e-4, 14-16 centres
 # used) with ESS floor 0.3 peaked at 52.0 at 400k and fell to 31.2; tolerance 0 with floor 0.6
