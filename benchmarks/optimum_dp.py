@@ -175,28 +175,49 @@ def value_at(problem: Problem, values: np.ndarray, state: np.ndarray) -> float:
     return float((interpolation_matrix(np.atleast_2d(state), problem.axes, problem.periodic) @ values)[0])
 
 
-def greedy_returns(problem: Problem, values: np.ndarray, gamma: float, episodes: int, seed: int) -> np.ndarray:
-    """Returns of the greedy policy w.r.t. ``values`` in the real environment, shape (episodes, 2).
+def greedy_action(problem: Problem, values: np.ndarray, t: int, states: np.ndarray) -> np.ndarray:
+    """Greedy actions at step ``t`` of (n, d) ``states``: each maximises the quadrature estimate of
+    E[V_{t+1}(s')] over the problem's action set."""
+    nxt = np.stack([problem.step(states, a, problem.noise_nodes) for a in problem.actions])
+    weights = interpolation_matrix(nxt.reshape(-1, states.shape[1]), problem.axes, problem.periodic)
+    continuation = (weights @ values[t + 1]).reshape(len(problem.actions), len(problem.noise_weights), len(states))
+    return problem.actions[np.einsum("ake,k->ae", continuation, problem.noise_weights).argmax(axis=0)]
 
-    The episodes (seeds ``seed``, ``seed + 1``, ...) run in lockstep, one environment each. The
-    action at step t maximises the quadrature estimate of E[V_{t+1}(s')] from the environment's
-    current state. Columns: undiscounted return, return discounted with ``gamma``.
+
+def greedy_episodes(
+    problem: Problem, values: np.ndarray, gamma: float, episodes: int, seed: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Episodes of the greedy policy w.r.t. ``values`` in the real environment.
+
+    The episodes (seeds ``seed``, ``seed + 1``, ...) run in lockstep, one environment each.
+
+    :return: returns (episodes, 2) (undiscounted, discounted with ``gamma``), the states
+        (episodes, H, d) in which the actions were taken, and the actions (episodes, H)
     """
     env_list = [gym.make(problem.env_id) for _ in range(episodes)]
     for e, env in enumerate(env_list):
         env.reset(seed=seed + e)
     rewards = np.zeros((episodes, problem.horizon))
+    visited = np.zeros((episodes, problem.horizon, len(problem.axes)))
+    taken = np.zeros((episodes, problem.horizon))
     for t in range(problem.horizon):
         states = np.stack([env.unwrapped.state for env in env_list])
-        nxt = np.stack([problem.step(states, a, problem.noise_nodes) for a in problem.actions])
-        weights = interpolation_matrix(nxt.reshape(-1, states.shape[1]), problem.axes, problem.periodic)
-        continuation = (weights @ values[t + 1]).reshape(len(problem.actions), len(problem.noise_weights), episodes)
-        best = np.einsum("ake,k->ae", continuation, problem.noise_weights).argmax(axis=0)
+        actions = greedy_action(problem, values, t, states)
+        visited[:, t], taken[:, t] = states, actions
         for e, env in enumerate(env_list):
-            _, rewards[e, t], *_ = env.step(np.array([problem.actions[best[e]]], dtype=np.float32))
+            _, rewards[e, t], *_ = env.step(np.array([actions[e]], dtype=np.float32))
     for env in env_list:
         env.close()
-    return np.stack([rewards.sum(axis=1), rewards @ gamma ** np.arange(problem.horizon)], axis=1)
+    returns = np.stack([rewards.sum(axis=1), rewards @ gamma ** np.arange(problem.horizon)], axis=1)
+    return returns, visited, taken
+
+
+def greedy_returns(problem: Problem, values: np.ndarray, gamma: float, episodes: int, seed: int) -> np.ndarray:
+    """Returns of the greedy policy w.r.t. ``values`` in the real environment, shape (episodes, 2).
+
+    See :func:`greedy_episodes`. Columns: undiscounted return, return discounted with ``gamma``.
+    """
+    return greedy_episodes(problem, values, gamma, episodes, seed)[0]
 
 
 def toy_problem(grid: int, n_actions: int, n_noise: int) -> Problem:

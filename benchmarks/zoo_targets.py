@@ -12,7 +12,7 @@ episodes every ``--eval-every`` steps, and prints each target with PASS, FAIL or
     python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5
 
 Evaluation episodes (``--eval-episodes`` overrides, for every env): 1000 on MountainCar, 50
-elsewhere. MountainCar is very noisy: one episode's return has a standard deviation of about 12
+elsewhere. MountainCar is very noisy: one episode's return has a standard deviation of about 13
 (the optimum is 20.7), so 50 episodes estimate a policy's expected return only to about +-1.8, 9%
 of the optimum, and the fixed 50 episodes of seeds 10000-10049 are hard ones (the DP-optimal policy
 scores 18.9 on them, 20.35 on seeds 10000-10999). With 1000 episodes the standard error is about

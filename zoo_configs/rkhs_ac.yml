@@ -34,7 +34,7 @@ rkhs/Toy-v0:
 # scores 20.35 on the same 1000 episodes); steps to 90% (18.64) per seed 90k, 80k, 40k, 200k, 130k
 # (median 90k): target PASS; best per seed 18.9-19.4. About 45 s per run. Median curve: 6.9 at 20k,
 # 12.8 at 30k, 16.4 at 50k, 18.1 at 70k, 18.7 at 90k, 19.2 at 110k, 19.1 at 160k, 18.9 at 200k. Earlier measurements on 50 evaluation episodes
-# read 85% for the same config: one episode's return has a standard deviation of about 12, and the
+# read 85% for the same config: one episode's return has a standard deviation of about 13, and the
 # 50 episodes of seeds 10000-10049 are hard ones (the DP policy scores 18.9 on them). 4-seed probes
 # (30 evaluation episodes, so only their ranking is meaningful): 10 episodes per iteration with an
 # ESS floor of 0.3 gave curves that peaked then fell (17.6 -> 7.9); floors 0.6 / 0.8 were worse than

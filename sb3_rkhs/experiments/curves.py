@@ -17,25 +17,26 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 
 
-def evaluate(
+def episode_returns(
     model: BaseAlgorithm, envs: gym.Env | Sequence[gym.Env], n_episodes: int, gamma: float, seed: int
-) -> tuple[float, float]:
-    """Mean undiscounted and discounted (γ) return of the deterministic policy from the start state.
+) -> np.ndarray:
+    """Undiscounted and discounted (γ) returns of the deterministic policy, one row per episode: (n_episodes, 2).
 
     Episode ``i`` is reset with ``seed + i``. With several envs, episodes run in lockstep, one per
     env, and each step calls ``model.predict`` once on the batch of observations of the episodes
     still running; the result is that of running the episodes one after the other (the same seeds
     and actions, up to floating-point summation order in a batched ``predict``), many times faster
     when the policy is cheap and the episodes are many. Noisy tasks need many episodes: one
-    MountainCar episode's return has a standard deviation of about 12 (a fifth of the optimum's
+    MountainCar episode's return has a standard deviation of about 13 (more than half the optimum's
     20.7), so 50 episodes estimate a policy's expected return only to ±1.8.
 
     A model trained on a ``VecNormalize`` env sees the observations normalised by its (frozen)
     running statistics, as it did in training; the returns are the env's own rewards.
 
-    :param model: the trained (or training) model
+    :param model: the trained (or training) model; anything with SB3's ``predict`` and
+        ``get_vec_normalize_env`` will do
     :param envs: one or several unnormalised evaluation envs of the same task
-    :param n_episodes: episodes to average
+    :param n_episodes: episodes to run
     :param gamma: discount of the discounted return
     :param seed: seed of the first episode
     """
@@ -43,8 +44,7 @@ def evaluate(
     if not envs:
         raise ValueError("evaluate needs at least one evaluation env")
     normalizer = model.get_vec_normalize_env()
-    undiscounted = np.zeros(n_episodes)
-    discounted = np.zeros(n_episodes)
+    returns = np.zeros((n_episodes, 2))
     for first in range(0, n_episodes, len(envs)):
         episodes = np.arange(first, min(first + len(envs), n_episodes))
         obs = np.stack([envs[j].reset(seed=seed + int(i))[0] for j, i in enumerate(episodes)])
@@ -56,11 +56,19 @@ def evaluate(
             actions, _ = model.predict(batch, deterministic=True)
             for j, action in zip(active, actions):
                 obs[j], reward, terminated, truncated, _ = envs[j].step(action)
-                undiscounted[episodes[j]] += reward
-                discounted[episodes[j]] += weight * reward
+                returns[episodes[j]] += (reward, weight * reward)
                 running[j] = not (terminated or truncated)
             weight *= gamma
-    return float(np.mean(undiscounted)), float(np.mean(discounted))
+    return returns
+
+
+def evaluate(
+    model: BaseAlgorithm, envs: gym.Env | Sequence[gym.Env], n_episodes: int, gamma: float, seed: int
+) -> tuple[float, float]:
+    """Mean undiscounted and discounted (γ) return of the deterministic policy over the episodes of
+    :func:`episode_returns` (same arguments)."""
+    undiscounted, discounted = episode_returns(model, envs, n_episodes, gamma, seed).mean(axis=0)
+    return float(undiscounted), float(discounted)
 
 
 def iteration_of(model: BaseAlgorithm) -> int:
