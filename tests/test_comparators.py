@@ -139,6 +139,34 @@ def test_parac_initial_weights_are_random_from_the_seed_and_para_starts_at_zero(
     assert np.all(ParametricActorCritic("ParametricPolicy", TOY, n_centres=5).policy.weights == 0)
 
 
+def test_parac_with_centres_from_the_first_batch_starts_at_zero_so_that_batch_is_on_policy(tmp_path):
+    """The first batch is collected before its states become centres, i.e. with h = 0. The first update
+    must treat it as drawn from the policy it improves: the weights start at 0, and the batch's
+    log-probabilities under the policy after initialisation are those it was drawn with (h = 0)."""
+    for centres, env in (("batch", TOY), ("auto", Box2Env(bounded=False))):
+        model = ParametricCentresActorCritic("ParametricPolicy", env, n_centres=6, centres=centres, n_episodes=2, seed=0)
+        assert model.policy.centre_mode == "batch" and np.all(model.policy.weights == 0)
+        batches = []
+        prepare = model._prepare_policy
+
+        def record(batch, prepare=prepare, batches=batches, model=model):
+            prepare(batch)
+            batches.append((batch, model.policy.mean(batch.observations)))
+
+        model._prepare_policy = record
+        model.learn(1)
+        batch, mean_after_init = batches[0]
+        np.testing.assert_array_equal(mean_after_init, np.broadcast_to(model.policy.action_centre, mean_after_init.shape))
+        assert np.any(model.policy.weights != 0)  # the first step moved the weights
+    model.save(tmp_path / "parac")
+    loaded = ParametricCentresActorCritic.load(tmp_path / "parac")
+    np.testing.assert_array_equal(loaded.policy.weights, model.policy.weights)
+    with pytest.raises(ValueError, match="init_scale=0.2 needs centres known before the first batch"):
+        ParametricCentresActorCritic("ParametricPolicy", TOY, n_centres=6, centres="batch", init_scale=0.2)
+    lhs = ParametricCentresActorCritic("ParametricPolicy", TOY, n_centres=6, centres="lhs", seed=0)
+    assert np.all(lhs.policy.weights != 0)  # centres known at construction: random weights as before
+
+
 def theta_of(policy, with_centres: bool) -> np.ndarray:
     parts = [policy.weights.ravel()] + ([policy.centres.ravel()] if with_centres else [])
     return np.concatenate(parts)
@@ -234,7 +262,7 @@ def test_centre_placement_grid_lhs_and_batch():
     for dim, (lo, hi) in enumerate([(-2.0, 2.0), (-2.0, 2.0)]):
         strata = np.floor((lhs.centres[:, dim] - lo) / (hi - lo) * 7).astype(int)
         assert sorted(strata) == list(range(7))  # every stratum once per dimension
-    unbounded = para_model(env=Box2Env(bounded=False), n_centres=5, seed=3)
+    unbounded = para_model(env=Box2Env(bounded=False), n_centres=5, seed=3, init_scale=None)
     assert unbounded.policy.centre_mode == "batch" and unbounded.policy.centres is None
     unbounded.learn(1)
     visited = {tuple(row) for row in unbounded.policy.centres}
@@ -242,11 +270,11 @@ def test_centre_placement_grid_lhs_and_batch():
     with pytest.raises(ValueError, match="k\\^d"):
         para_model(n_centres=7, centres="grid")
     with pytest.raises(ValueError, match="bounded"):
-        para_model(env=Box2Env(bounded=False), centres="lhs")
+        para_model(env=Box2Env(bounded=False), centres="lhs", init_scale=None)
 
 
 def test_batch_centres_are_states_of_the_first_batch():
-    model = para_model(env=Box2Env(bounded=False), n_centres=6, seed=4)
+    model = para_model(env=Box2Env(bounded=False), n_centres=6, seed=4, init_scale=None)
     batches = []
     prepare = model._prepare_policy
     model._prepare_policy = lambda batch: (batches.append(batch), prepare(batch))[1]

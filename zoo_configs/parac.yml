@@ -67,9 +67,9 @@ rkhs/PendulumSwingup-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/Quadcopter-v0 measured (results/paper/quadcopter/parac): seeds 0-4; 30k env steps,
-# deterministic evaluation on 10 episodes every 3k steps: final returns 31.17, 36.07, 32.57, 0.01,
-# 35.94 (mean 27.15, median 32.57; discounted 23.94). Median curve: 1.4 at 3k, 29.7 at 9k, 32.0 at
-# 15k, 31.3 at 18k, 32.6 at 24k, 32.6 at 30k.
+# deterministic evaluation on 10 episodes every 3k steps: final returns 33.60, 34.78, 33.99, 34.56,
+# 35.29 (mean 34.44, median 34.56; discounted 25.31). Median curve: 12.5 at 3k, 29.6 at 9k, 32.3 at
+# 15k, 32.8 at 18k, 33.6 at 24k, 34.6 at 30k.
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
   n_centres: 100

@@ -10,7 +10,8 @@
 - **ParaC** (``adapt_centres=True``, :class:`ParametricCentresActorCritic`): the centres move by
   their Euclidean gradient too, ∂h/∂c_i = w_i κ(s, c_i) Λ⁻¹(s − c_i) for the RBF (Λ = diag(b²));
   the compatible features then include the centre parameters' features, and the initial weights
-  are random (``init_scale``), since with W = 0 the centre gradient vanishes.
+  are random (``init_scale``), since with W = 0 the centre gradient vanishes; with centres from
+  the first batch they start at 0 (see :meth:`ParametricActorCritic._setup_model`).
 
 Everything else (rollouts, returns, baseline, compatible critic, step-size selection, σ schedule,
 logging, save/load) is :class:`~sb3_rkhs.common.base.BaseKernelActorCritic`'s.
@@ -69,7 +70,8 @@ class ParametricActorCritic(BaseKernelActorCritic):
     :param fisher_ridge: ridge of the Fisher matrix, relative to the mean of its diagonal
     :param adapt_centres: move the centres by their gradient too (ParaC)
     :param init_scale: std of the initial weights in action half-ranges, drawn from the seed; None
-        gives 0.1 with ``adapt_centres`` and 0 (h = 0) without
+        gives 0.1 with ``adapt_centres`` and 0 (h = 0) without, and always 0 with centres from the
+        first batch (a positive value is an error there)
     :param kwargs: the actor-critic loop's hyperparameters, see :class:`BaseKernelActorCritic`
     """
 
@@ -111,6 +113,30 @@ class ParametricActorCritic(BaseKernelActorCritic):
         owned = sorted(set(OWNED_POLICY_OPTIONS) & set(self.policy_kwargs or {}))
         if owned:
             raise ValueError(f"{owned} are arguments of {type(self).__name__}, not policy_kwargs")
+
+    def _setup_model(self) -> None:
+        """Build the policy; with centres from the first batch the weights start at zero.
+
+        Centres placed on the first batch's states (``centres="batch"``, or ``"auto"`` on an
+        unbounded box) do not exist while that batch is collected, so it is collected with h = 0.
+        Random initial weights put on them would make that batch off-policy for the first update
+        (the critic, the gradient and the importance-sampled line search all take it as drawn
+        from the new policy), and on the clustered states of one batch their sum is large: on the
+        quadcopter ParaC's default 0.1 half-range per weight gave a mean of up to 1.2 half-ranges
+        at once, and one seed in five never recovered (0.01 return). ParaC's centre gradient,
+        zero while W = 0, is live from the second iteration on, but it is proportional to W and
+        so starts small: on the quadcopter the centres moved 0.00075 bandwidths in the first 12
+        iterations, and ParaC's curve there is close to Para's (5 of 5 seeds at 33.6-35.3).
+        """
+        super()._setup_model()
+        if self.policy.centre_mode == "batch":
+            if self.init_scale:
+                raise ValueError(
+                    f"init_scale={self.init_scale} needs centres known before the first batch; with centres from the "
+                    "first batch (centres='batch', or 'auto' on an unbounded observation box) that batch is collected "
+                    "with h = 0 and the weights start at 0: pass init_scale=None or 0, or grid/lhs/array centres"
+                )
+            self.policy.weights = np.zeros_like(self.policy.weights)
 
     # ----------------------------------------------------------------- representation hooks
     def _policy_options(self) -> dict[str, Any]:
