@@ -10,9 +10,8 @@
 # The "measured" comment above each entry is written from the paper sweep's results (its commands are
 # in the README, "Paper reproduction") by
 #   python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
-# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs were
-# evaluated on the 50 episodes of seeds 10000-10049, hard ones: the DP-optimal policy scores 18.9 on
-# them (91% of the optimum 20.71), so the percentages there understate every controller alike.
+# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs are
+# evaluated on 1000 episodes (one episode's return has a standard deviation of about 13).
 
 # rkhs/Toy-v0 measured (results/paper/toy/nat): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 16.94, 16.80, 16.98, 16.93, 16.99, 14.93, 15.29,
@@ -31,10 +30,10 @@ rkhs/Toy-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/nat): seeds 0-9; 200k env steps,
-# deterministic evaluation on 50 episodes every 10k steps: final returns 9.18, 15.52, 14.38, 11.72,
-# 7.54, 16.43, 15.69, 15.63, 5.93, 15.96 (mean 12.80, median 14.95 = 72% of the DP optimum 20.71;
-# discounted 6.41). Median curve: 0.4 at 10k, 5.5 at 50k, 9.9 at 90k, 11.7 at 120k, 12.6 at 160k,
-# 15.0 at 200k.
+# deterministic evaluation on 1000 episodes every 10k steps: final returns 8.38, 17.20, 16.21,
+# 13.33, 6.90, 17.48, 16.20, 16.08, 5.46, 16.99 (mean 13.42, median 16.14 = 78% of the DP optimum
+# 20.71; discounted 6.99). Median curve: 0.9 at 10k, 5.4 at 50k, 9.6 at 90k, 11.7 at 120k, 13.3 at
+# 160k, 16.1 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50

@@ -10,9 +10,8 @@
 # The "measured" comment above each entry is written from the paper sweep's results (its commands are
 # in the README, "Paper reproduction") by
 #   python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
-# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs were
-# evaluated on the 50 episodes of seeds 10000-10049, hard ones: the DP-optimal policy scores 18.9 on
-# them (91% of the optimum 20.71), so the percentages there understate every controller alike.
+# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs are
+# evaluated on 1000 episodes (one episode's return has a standard deviation of about 13).
 
 # rkhs/Toy-v0 measured (results/paper/toy/para): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 16.65, 17.00, 16.87, 16.95, 16.97, 16.93, 16.93,
@@ -31,10 +30,10 @@ rkhs/Toy-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/para): seeds 0-9; 200k env steps,
-# deterministic evaluation on 50 episodes every 10k steps: final returns 16.93, 1.89, 18.03, 16.60,
-# 17.89, 14.06, 15.78, 17.75, 12.37, 14.97 (mean 14.63, median 16.19 = 78% of the DP optimum 20.71;
-# discounted 6.89). Median curve: 1.7 at 10k, 13.8 at 50k, 13.9 at 90k, 15.7 at 120k, 15.0 at 160k,
-# 16.2 at 200k.
+# deterministic evaluation on 1000 episodes every 10k steps: final returns 18.44, 1.86, 19.38,
+# 18.12, 19.27, 15.15, 16.81, 18.69, 12.63, 15.66 (mean 15.60, median 17.47 = 84% of the DP optimum
+# 20.71; discounted 7.49). Median curve: 2.2 at 10k, 14.7 at 50k, 14.9 at 90k, 17.0 at 120k, 16.3 at
+# 160k, 17.5 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50

@@ -10,9 +10,8 @@
 # The "measured" comment above each entry is written from the paper sweep's results (its commands are
 # in the README, "Paper reproduction") by
 #   python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
-# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs were
-# evaluated on the 50 episodes of seeds 10000-10049, hard ones: the DP-optimal policy scores 18.9 on
-# them (91% of the optimum 20.71), so the percentages there understate every controller alike.
+# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs are
+# evaluated on 1000 episodes (one episode's return has a standard deviation of about 13).
 
 # rkhs/Toy-v0 measured (results/paper/toy/parac): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 16.89, 17.00, 16.67, 16.97, 16.96, 16.96, 16.96,
@@ -31,10 +30,10 @@ rkhs/Toy-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/parac): seeds 0-9; 200k env steps,
-# deterministic evaluation on 50 episodes every 10k steps: final returns 16.49, 16.76, 17.92, 16.35,
-# 17.64, 15.57, 16.40, 18.16, 13.19, 16.02 (mean 16.45, median 16.44 = 79% of the DP optimum 20.71;
-# discounted 7.11). Median curve: 1.6 at 10k, 14.0 at 50k, 15.0 at 90k, 16.9 at 120k, 16.0 at 160k,
-# 16.4 at 200k.
+# deterministic evaluation on 1000 episodes every 10k steps: final returns 16.75, 17.28, 19.36,
+# 17.79, 19.14, 16.79, 17.49, 19.47, 13.48, 16.99 (mean 17.45, median 17.38 = 84% of the DP optimum
+# 20.71; discounted 7.53). Median curve: 2.1 at 10k, 14.4 at 50k, 16.2 at 90k, 18.2 at 120k, 17.4 at
+# 160k, 17.4 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
   n_centres: 50

@@ -11,9 +11,8 @@
 # The "measured" comment above each entry is written from the paper sweep's results (its commands are
 # in the README, "Paper reproduction") by
 #   python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
-# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs were
-# evaluated on the 50 episodes of seeds 10000-10049, hard ones: the DP-optimal policy scores 18.9 on
-# them (91% of the optimum 20.71), so the percentages there understate every controller alike.
+# The Pendulum runs had a 100k-step budget, not the entry's n_timesteps. The MountainCar runs are
+# evaluated on 1000 episodes (one episode's return has a standard deviation of about 13).
 
 # rkhs/Toy-v0 measured (results/paper/toy/rkhs1): seeds 0-9; 10k env steps, deterministic evaluation
 # on 10 episodes every 200 steps: final returns 14.85, 16.09, 15.89, 14.83, 15.44, 15.26, 15.71,
@@ -33,9 +32,9 @@ rkhs/Toy-v0:
   policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/rkhs1): seeds 0-2; 200k env steps,
-# deterministic evaluation on 50 episodes every 10k steps: final returns 14.86, 13.11, 4.85 (mean
-# 10.94, median 13.11 = 63% of the DP optimum 20.71; discounted 5.57). Median curve: 1.5 at 10k, 2.6
-# at 50k, 7.1 at 90k, 9.1 at 120k, 11.6 at 160k, 13.1 at 200k.
+# deterministic evaluation on 1000 episodes every 10k steps: final returns 14.96, 12.20, 5.57 (mean
+# 10.91, median 12.20 = 59% of the DP optimum 20.71; discounted 5.25). Median curve: 1.4 at 10k, 2.4
+# at 50k, 6.6 at 90k, 8.4 at 120k, 10.8 at 160k, 12.2 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ExpFamilyPolicy'
   max_centres: 50
