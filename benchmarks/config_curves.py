@@ -15,29 +15,30 @@ entry); other comments are kept.
 """
 
 import argparse
-import csv
-import json
 from pathlib import Path
 
 import numpy as np
 
 from envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments.configs import ENVS
+from sb3_rkhs.experiments.report import read_run
+from sb3_rkhs.experiments.runner import read_status
 
 
 def read_runs(folder: Path) -> list[tuple[dict, np.ndarray, np.ndarray, np.ndarray]]:
-    """(spec, steps, undiscounted, discounted) of every finished run in one (env, algo) folder."""
+    """(status, steps, undiscounted, discounted) of every finished run in one (env, algo) folder.
+
+    The CSVs are read by the report's :func:`~sb3_rkhs.experiments.report.read_run`; the status JSON
+    (which holds the evaluation settings) must say done.
+    """
     runs = []
     for status_path in sorted(folder.glob("seed_*.json")):
-        status = json.loads(status_path.read_text())
+        status = read_status(status_path)
         csv_path = status_path.with_suffix(".csv")
-        if status.get("state") != "done" or not csv_path.is_file():
+        if status is None or status.get("state") != "done" or not csv_path.is_file():
             continue
-        with csv_path.open() as f:
-            rows = list(csv.DictReader(f))
-        steps = np.array([int(r["steps"]) for r in rows])
-        runs.append((status, steps, np.array([float(r["return_undiscounted"]) for r in rows]),
-                     np.array([float(r["return_discounted"]) for r in rows])))
+        curve = read_run(csv_path).curve
+        runs.append((status, np.array(curve.steps), np.array(curve.undiscounted), np.array(curve.discounted)))
     return runs
 
 

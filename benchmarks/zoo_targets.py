@@ -43,13 +43,15 @@ TARGETS = {
 #: evaluation episodes per point, per env (see the module docstring)
 EVAL_EPISODES = {"rkhs/MountainCar-v0": 1000}
 DEFAULT_EVAL_EPISODES = 50
+#: Gymnasium id -> the short name used for results folders and by optimum_dp
+SHORT = {full: short for short, full in ENVS.items()}
 
 
 def dp_reference(env_id: str, n_episodes: int) -> str:
     """The DP greedy policy's mean undiscounted return on the evaluation episodes (seeds EVAL_SEED, ...)."""
     import optimum_dp
 
-    name = {"rkhs/Toy-v0": "toy", "rkhs/MountainCar-v0": "mountaincar", "rkhs/PendulumSwingup-v0": "pendulum"}[env_id]
+    name = SHORT[env_id]
     problem = optimum_dp.BUILDERS[name](*optimum_dp.DEFAULTS[name])
     values = optimum_dp.value_iteration(problem, optimum_dp.transition_matrix(problem), 1.0)
     returns = optimum_dp.greedy_returns(problem, values, 1.0, n_episodes, EVAL_SEED)[:, 0]
@@ -58,14 +60,12 @@ def dp_reference(env_id: str, n_episodes: int) -> str:
 
 def curves(results: Path, env_id: str, algo: str) -> list[pd.DataFrame]:
     """The per-seed learning curves of one (env, algo) from the sweep's CSVs."""
-    folder = results / {full: short for short, full in ENVS.items()}[env_id] / algo
-    return [pd.read_csv(path) for path in sorted(folder.glob("seed_*.csv"))]
+    return [pd.read_csv(path) for path in sorted((results / SHORT[env_id] / algo).glob("seed_*.csv"))]
 
 
 def eval_episodes_of(results: Path, env_id: str) -> int:
     """Evaluation episodes per point of the rkhs_ac runs (from the first run's status JSON)."""
-    folder = results / {full: short for short, full in ENVS.items()}[env_id] / "rkhs_ac"
-    status = json.loads(sorted(folder.glob("seed_*.json"))[0].read_text())
+    status = json.loads(sorted((results / SHORT[env_id] / "rkhs_ac").glob("seed_*.json"))[0].read_text())
     return int(status["spec"]["eval_episodes"])
 
 
