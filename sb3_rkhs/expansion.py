@@ -79,16 +79,6 @@ class KernelExpansion:
         """
         return cls(kernel, np.zeros((0, n_features)), np.zeros((0, kernel.action_dim)))
 
-    @classmethod
-    def from_arrays(cls, kernel: SeparableKernel, centres: np.ndarray, coefs: np.ndarray) -> "KernelExpansion":
-        """Rebuild an expansion from the arrays of :meth:`state_dict`.
-
-        :param kernel: the separable kernel
-        :param centres: (n, d) centres
-        :param coefs: (n, m) coefficients
-        """
-        return cls(kernel, centres, coefs)
-
     @property
     def n_centres(self) -> int:
         """Number of centres n."""
@@ -179,31 +169,6 @@ class KernelExpansion:
     def norm(self) -> float:
         """RKHS norm sqrt(⟨h, h⟩) (rounding below zero is clipped)."""
         return float(np.sqrt(max(self.inner(self), 0.0)))
-
-    def compress(self, tol: float = 0.0) -> "KernelExpansion":
-        """An equal expansion with duplicate centres merged and negligible centres dropped.
-
-        Rows of identical centres are merged by summing their coefficients (exact). Centres whose
-        merged coefficient has max-abs ≤ ``tol`` are then dropped; with ``tol=0`` only exactly zero
-        coefficients go, so the function is unchanged. Centres keep their first-occurrence order.
-
-        :param tol: drop threshold on max_k |α_ik|
-        """
-        if not (np.isfinite(tol) and tol >= 0):
-            raise ValueError(f"tol must be a finite number >= 0, got {tol!r}")
-        first, inverse = unique_rows(self.centres)
-        coefs = np.zeros((first.size, self.action_dim))
-        np.add.at(coefs, inverse, self.coefs)
-        keep = np.max(np.abs(coefs), axis=1, initial=0.0) > tol
-        return KernelExpansion(self.kernel, self.centres[first[keep]], coefs[keep])
-
-    def copy(self) -> "KernelExpansion":
-        """A copy with its own arrays (the kernel object is shared)."""
-        return KernelExpansion(self.kernel, self.centres, self.coefs)
-
-    def state_dict(self) -> dict[str, np.ndarray]:
-        """Writable copies of the arrays: ``{"centres": (n, d), "coefs": (n, m)}``."""
-        return {"centres": self.centres.copy(), "coefs": self.coefs.copy()}
 
     def __repr__(self) -> str:
         return (

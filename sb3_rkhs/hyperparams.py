@@ -39,8 +39,7 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
     :param sampled: the values named as in :func:`sample_rkhs_ac_params` (``trial.params``)
     """
     return {
-        "policy_kwargs": {"bandwidth_scale": float(sampled["bandwidth_scale"])},
-        "sigma_init": float(sampled["sigma_init"]),
+        "policy_kwargs": {"bandwidth_scale": float(sampled["bandwidth_scale"]), "sigma_init": float(sampled["sigma_init"])},
         "sigma_decay": 1.0 - float(sampled["one_minus_sigma_decay"]),
         "n_episodes": int(sampled["n_episodes"]),
         "max_centres": int(sampled["max_centres"]),
@@ -72,13 +71,14 @@ def sample_rkhs_ac_params(
 def convert_parametric_params(sampled: dict[str, Any]) -> dict[str, Any]:
     """Turn raw sampled values into ParametricActorCritic (Para, Nat, ParaC) keyword arguments.
 
-    The search space is RKHSActorCritic's with the fixed centre count ``n_centres`` in place of the
-    centre budget ``max_centres`` and no KMP tolerance (the parametric mean is not sparsified).
+    The search space is RKHSActorCritic's with the fixed centre count ``n_centres`` (a policy
+    option, in ``policy_kwargs``) in place of the centre budget ``max_centres`` and no KMP
+    tolerance (the parametric mean is not sparsified).
 
     :param sampled: the values named as in :func:`sample_rkhs_ac_params` (``trial.params``)
     """
     kwargs = convert_rkhs_ac_params({**sampled, "tolerance": 0.0})
-    kwargs["n_centres"] = kwargs.pop("max_centres")
+    kwargs["policy_kwargs"]["n_centres"] = kwargs.pop("max_centres")
     del kwargs["tolerance"]
     return kwargs
 

@@ -12,25 +12,14 @@ makes the Gram matrix exactly symmetric with an exact unit diagonal).
 """
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 from scipy.spatial.distance import cdist, pdist, squareform
 
+from sb3_rkhs.common.validation import check_int, check_matrix
+
 _SQRT3 = float(np.sqrt(3.0))
-
-
-def _check_array(X: np.ndarray, name: str = "X") -> np.ndarray:
-    """Return X as a finite float64 array of shape (n_samples, n_features).
-
-    :param X: array-like of shape (n_samples, n_features)
-    :param name: name used in error messages
-    """
-    X = np.asarray(X, dtype=np.float64)
-    if X.ndim != 2:
-        raise ValueError(f"{name} must be a 2-D array of shape (n_samples, n_features), got shape {X.shape}")
-    if not np.all(np.isfinite(X)):
-        raise ValueError(f"{name} must contain only finite values")
-    return X
 
 
 def _check_pair(X: np.ndarray, Y: np.ndarray | None) -> tuple[np.ndarray, np.ndarray | None]:
@@ -39,10 +28,10 @@ def _check_pair(X: np.ndarray, Y: np.ndarray | None) -> tuple[np.ndarray, np.nda
     :param X: array of shape (n_x, d)
     :param Y: array of shape (n_y, d), or None
     """
-    X = _check_array(X, "X")
+    X = check_matrix(X, "X", "(n_samples, n_features)")
     if Y is None:
         return X, None
-    Y = _check_array(Y, "Y")
+    Y = check_matrix(Y, "Y", "(n_samples, n_features)")
     if X.shape[1] != Y.shape[1]:
         raise ValueError(f"X has {X.shape[1]} features but Y has {Y.shape[1]}; they must match")
     return X, Y
@@ -54,8 +43,7 @@ def validate_bandwidth(bandwidth: float | np.ndarray, n_features: int) -> np.nda
     :param bandwidth: a positive float (shared by every dimension) or an array of shape (n_features,)
     :param n_features: number of input dimensions d
     """
-    if isinstance(n_features, bool) or not isinstance(n_features, (int, np.integer)) or n_features < 1:
-        raise ValueError(f"n_features must be a positive integer, got {n_features!r}")
+    check_int("n_features", n_features, 1)
     try:
         b = np.asarray(bandwidth, dtype=np.float64)
     except (TypeError, ValueError):
@@ -106,54 +94,54 @@ def _matern32_profile(dist: np.ndarray) -> np.ndarray:
     return np.exp(np.log1p(s) - s)
 
 
-# name -> (distance metric on the scaled inputs, profile applied to that distance)
-_KERNEL_FORMS: dict[str, tuple[str, Callable[[np.ndarray], np.ndarray]]] = {
-    "rbf": ("sqeuclidean", _rbf_profile),
-    "gaussian": ("sqeuclidean", _rbf_profile),
-    "laplacian": ("cityblock", _laplacian_profile),
-    "matern32": ("euclidean", _matern32_profile),
+class KernelForm(NamedTuple):
+    """A stationary kernel as a profile of a distance between bandwidth-scaled inputs.
+
+    :param metric: the :func:`scipy.spatial.distance.cdist` metric on x / b and y / b
+    :param profile: the function of that distance that gives the kernel value
+    """
+
+    metric: str
+    profile: Callable[[np.ndarray], np.ndarray]
+
+
+#: the kernels by name: the one registry that every kernel lookup reads
+KERNELS: dict[str, KernelForm] = {
+    "rbf": KernelForm("sqeuclidean", _rbf_profile),
+    "gaussian": KernelForm("sqeuclidean", _rbf_profile),
+    "laplacian": KernelForm("cityblock", _laplacian_profile),
+    "matern32": KernelForm("euclidean", _matern32_profile),
 }
+
+
+def pairwise_kernel(name: str, X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
+    """Gram matrix of the kernel ``name`` (see :data:`KERNELS` and the module docstring).
+
+    :param name: the kernel's name
+    :param X: array of shape (n_x, d)
+    :param Y: array of shape (n_y, d); None means Y = X
+    :param bandwidth: positive float or per-dimension array of shape (d,)
+    :return: Gram matrix of shape (n_x, n_y)
+    """
+    if name not in KERNELS:
+        raise ValueError(f"unknown kernel {name!r}; expected one of {sorted(KERNELS)}")
+    metric, profile = KERNELS[name]
+    return profile(_scaled_distances(X, Y, bandwidth, metric))
 
 
 def rbf_kernel(X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
-    """Gaussian (RBF) kernel exp(−½ Σ_k ((x_k − y_k) / b_k)²).
-
-    :param X: array of shape (n_x, d)
-    :param Y: array of shape (n_y, d); None means Y = X
-    :param bandwidth: positive float or per-dimension array of shape (d,)
-    :return: Gram matrix of shape (n_x, n_y)
-    """
-    return _rbf_profile(_scaled_distances(X, Y, bandwidth, "sqeuclidean"))
+    """Gaussian (RBF) kernel exp(−½ Σ_k ((x_k − y_k) / b_k)²), see :func:`pairwise_kernel`."""
+    return pairwise_kernel("rbf", X, Y, bandwidth)
 
 
 def laplacian_kernel(X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
-    """Laplacian kernel exp(−Σ_k |x_k − y_k| / b_k) (cityblock distance on scaled inputs).
-
-    :param X: array of shape (n_x, d)
-    :param Y: array of shape (n_y, d); None means Y = X
-    :param bandwidth: positive float or per-dimension array of shape (d,)
-    :return: Gram matrix of shape (n_x, n_y)
-    """
-    return _laplacian_profile(_scaled_distances(X, Y, bandwidth, "cityblock"))
+    """Laplacian kernel exp(−Σ_k |x_k − y_k| / b_k), see :func:`pairwise_kernel`."""
+    return pairwise_kernel("laplacian", X, Y, bandwidth)
 
 
 def matern32_kernel(X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
-    """Matérn ν = 3/2 kernel (1 + √3 r) exp(−√3 r) with r = ‖(x − y) / b‖₂.
-
-    :param X: array of shape (n_x, d)
-    :param Y: array of shape (n_y, d); None means Y = X
-    :param bandwidth: positive float or per-dimension array of shape (d,)
-    :return: Gram matrix of shape (n_x, n_y)
-    """
-    return _matern32_profile(_scaled_distances(X, Y, bandwidth, "euclidean"))
-
-
-KERNELS: dict[str, Callable[..., np.ndarray]] = {
-    "rbf": rbf_kernel,
-    "gaussian": rbf_kernel,
-    "laplacian": laplacian_kernel,
-    "matern32": matern32_kernel,
-}
+    """Matérn ν = 3/2 kernel (1 + √3 r) exp(−√3 r) with r = ‖(x − y) / b‖₂, see :func:`pairwise_kernel`."""
+    return pairwise_kernel("matern32", X, Y, bandwidth)
 
 
 def median_bandwidth(X: np.ndarray, max_points: int = 1000) -> np.ndarray:
@@ -169,7 +157,7 @@ def median_bandwidth(X: np.ndarray, max_points: int = 1000) -> np.ndarray:
     :param max_points: the largest number of rows used for the pairwise medians
     :return: bandwidth array of shape (d,)
     """
-    X = _check_array(X, "X")
+    X = check_matrix(X, "X", "(n_samples, n_features)")
     if X.shape[0] > max_points:
         sample = X[np.linspace(0, X.shape[0] - 1, max_points).round().astype(np.intp)]
     else:
@@ -226,33 +214,7 @@ class ScalarKernel:
         :param X: array of shape (n_x, d)
         :param Y: array of shape (n_y, d), or None
         """
-        return KERNELS[self.name](X, Y, self._bandwidth_arg)
-
-    def paired(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-        """Row-wise values κ(x_i, y_i) of shape (n,).
-
-        :param X: array of shape (n, d)
-        :param Y: array of shape (n, d)
-        """
-        X, Y = _check_pair(X, Y)
-        if X.shape[0] != Y.shape[0]:
-            raise ValueError(f"X has {X.shape[0]} rows but Y has {Y.shape[0]}; paired evaluation needs equal counts")
-        metric, profile = _KERNEL_FORMS[self.name]
-        diff = (X - Y) / self.bandwidth_for(X.shape[1])
-        if metric == "sqeuclidean":
-            dist = np.einsum("ij,ij->i", diff, diff)
-        elif metric == "cityblock":
-            dist = np.sum(np.abs(diff), axis=1)
-        else:
-            dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-        return profile(dist)
-
-    def diag(self, X: np.ndarray) -> np.ndarray:
-        """Diagonal κ(x_i, x_i) of the Gram matrix, shape (n,), without forming the matrix.
-
-        :param X: array of shape (n, d)
-        """
-        return self.paired(X, X)
+        return pairwise_kernel(self.name, X, Y, self._bandwidth_arg)
 
     def equivalent(self, other: object) -> bool:
         """Whether ``other`` is a ScalarKernel computing the same function.
@@ -261,7 +223,7 @@ class ScalarKernel:
         """
         return (
             isinstance(other, ScalarKernel)
-            and _KERNEL_FORMS[self.name] == _KERNEL_FORMS[other.name]
+            and KERNELS[self.name] == KERNELS[other.name]
             and self.isotropic == other.isotropic
             and np.array_equal(self.bandwidth, other.bandwidth)
         )
@@ -286,10 +248,8 @@ class SeparableKernel:
     def __init__(self, scalar: ScalarKernel, B: np.ndarray | None = None, action_dim: int | None = None) -> None:
         if not isinstance(scalar, ScalarKernel):
             raise TypeError(f"scalar must be a ScalarKernel, got {type(scalar).__name__}")
-        if action_dim is not None and (
-            isinstance(action_dim, bool) or not isinstance(action_dim, (int, np.integer)) or action_dim < 1
-        ):
-            raise ValueError(f"action_dim must be a positive integer, got {action_dim!r}")
+        if action_dim is not None:
+            check_int("action_dim", action_dim, 1)
         if B is None:
             if action_dim is None:
                 raise ValueError("SeparableKernel needs B or action_dim (B then defaults to the identity)")

@@ -24,10 +24,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solve_triangular
 
+from sb3_rkhs.common.validation import check_int, check_matrix, check_real
 from sb3_rkhs.expansion import KernelExpansion, unique_rows
 from sb3_rkhs.kernels import SeparableKernel
 
 logger = logging.getLogger(__name__)
+
+#: what the tolerances and the ridge must be
+NONNEGATIVE = "a finite number >= 0"
+
 
 @dataclass
 class MatchingPursuitResult:
@@ -50,31 +55,6 @@ class MatchingPursuitResult:
     stopped: str
     jitter: float
     dependent: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
-
-
-def _check_matrix(A: np.ndarray, name: str, shape: str) -> np.ndarray:
-    A = np.asarray(A, dtype=np.float64)
-    if A.ndim != 2:
-        raise ValueError(f"{name} must be a 2-D array of shape {shape}, got shape {A.shape}")
-    if not np.all(np.isfinite(A)):
-        raise ValueError(f"{name} must contain only finite values")
-    return A
-
-
-def _check_positive_int(value: object, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-    return int(value)
-
-
-def _check_nonnegative(value: object, name: str) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}") from None
-    if not (np.isfinite(number) and number >= 0):
-        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
-    return number
 
 
 class _IncrementalLeastSquares:
@@ -167,14 +147,14 @@ def matching_pursuit(
     :param ridge: ridge added to the normal equations of the back-fit
     :param dependence_tol: relative Cholesky pivot threshold below which a candidate counts as dependent
     """
-    G = _check_matrix(G, "G", "(N, M)")
-    Y = _check_matrix(Y, "Y", "(N, m)")
+    G = check_matrix(G, "G", "(N, M)")
+    Y = check_matrix(Y, "Y", "(N, m)")
     if G.shape[0] != Y.shape[0]:
         raise ValueError(f"G has {G.shape[0]} rows (points) but Y has {Y.shape[0]}; they must match")
-    max_atoms = _check_positive_int(max_atoms, "max_atoms")
-    tol = _check_nonnegative(tol, "tol")
-    ridge = _check_nonnegative(ridge, "ridge")
-    dependence_tol = _check_nonnegative(dependence_tol, "dependence_tol")
+    max_atoms = check_int("max_atoms", max_atoms, 1)
+    tol = check_real("tol", tol, 0.0, expected=NONNEGATIVE)
+    ridge = check_real("ridge", ridge, 0.0, expected=NONNEGATIVE)
+    dependence_tol = check_real("dependence_tol", dependence_tol, 0.0, expected=NONNEGATIVE)
 
     n_candidates = G.shape[1]
     col_sq = np.einsum("ij,ij->j", G, G)
@@ -261,16 +241,16 @@ def fit_expansion(
     """
     if not isinstance(kernel, SeparableKernel):
         raise TypeError(f"kernel must be a SeparableKernel, got {type(kernel).__name__}")
-    X = _check_matrix(X, "X", "(N, d)")
-    Y = _check_matrix(Y, "Y", "(N, m)")
+    X = check_matrix(X, "X", "(N, d)")
+    Y = check_matrix(Y, "Y", "(N, m)")
     if X.shape[0] != Y.shape[0]:
         raise ValueError(f"X has {X.shape[0]} rows but Y has {Y.shape[0]}; they must match")
     if Y.shape[1] != kernel.action_dim:
         raise ValueError(f"Y has {Y.shape[1]} columns, expected action_dim={kernel.action_dim}")
-    max_centres = _check_positive_int(max_centres, "max_centres")
+    max_centres = check_int("max_centres", max_centres, 1)
     for limit, name in ((max_points, "max_points"), (max_candidates, "max_candidates")):
         if limit is not None:
-            _check_positive_int(limit, name)
+            check_int(name, limit, 1)
     rng = np.random.default_rng(0) if rng is None else rng
 
     keep = _subsample(X.shape[0], max_points, rng)
@@ -278,65 +258,13 @@ def fit_expansion(
     if candidates is None:
         candidates = X
     else:
-        candidates = _check_matrix(candidates, "candidates", "(M, d)")
+        candidates = check_matrix(candidates, "candidates", "(M, d)")
         if candidates.shape[1] != X.shape[1]:
             raise ValueError(f"candidates have {candidates.shape[1]} features but X has {X.shape[1]}")
     candidates = candidates[unique_rows(candidates)[0]]
     candidates = candidates[_subsample(candidates.shape[0], max_candidates, rng)]
     if X.shape[0] == 0 or candidates.shape[0] == 0:
         return KernelExpansion.zeros(kernel, X.shape[1])
-    tol = max(_check_nonnegative(tol, "tol"), _check_nonnegative(rel_tol, "rel_tol") * float(np.sum(Y * Y)))
+    tol = max(check_real("tol", tol, 0.0, expected=NONNEGATIVE), check_real("rel_tol", rel_tol, 0.0, expected=NONNEGATIVE) * float(np.sum(Y * Y)))
     result = matching_pursuit(kernel(X, candidates), Y, max_centres, tol=tol, ridge=ridge)
     return KernelExpansion(kernel, candidates[result.indices], result.coefs @ kernel.B_pinv)
-
-
-def sparsify(
-    f: KernelExpansion,
-    max_centres: int,
-    tol: float = 0.0,
-    points: np.ndarray | None = None,
-    ridge: float = 1e-10,
-    max_points: int | None = 4000,
-    max_candidates: int | None = 1000,
-    rng: np.random.Generator | None = None,
-) -> KernelExpansion:
-    """Re-approximate f by an expansion with at most ``max_centres`` centres.
-
-    f is first compressed (duplicate centres merged, exactly). If that already fits the budget and
-    tol == 0 it is returned as is. Otherwise :func:`fit_expansion` fits f's values at its centres,
-    stacked with ``points`` when given (e.g. recently visited states, so that f is also matched
-    where the policy acts), with candidates drawn from those same evaluation points.
-
-    :param f: the expansion to sparsify
-    :param max_centres: budget of centres (≥ 1)
-    :param tol: matching pursuit tolerance on the drop in Σ‖residual‖²
-    :param points: (P, d) extra evaluation points and candidates
-    :param ridge: ridge of the back-fit
-    :param max_points: subsample the evaluation points above this many rows (None: never)
-    :param max_candidates: subsample the candidates above this many rows (None: never)
-    :param rng: random generator for the subsamples (default ``np.random.default_rng(0)``)
-    """
-    if not isinstance(f, KernelExpansion):
-        raise TypeError(f"f must be a KernelExpansion, got {type(f).__name__}")
-    max_centres = _check_positive_int(max_centres, "max_centres")
-    tol = _check_nonnegative(tol, "tol")
-    compressed = f.compress()
-    if compressed.n_centres <= max_centres and tol == 0:
-        return compressed
-    evaluation = compressed.centres
-    if points is not None:
-        points = _check_matrix(points, "points", f"(P, {f.n_features})")
-        if points.shape[1] != f.n_features:
-            raise ValueError(f"points have {points.shape[1]} features but f has {f.n_features}")
-        evaluation = np.vstack([evaluation, points])
-    return fit_expansion(
-        f.kernel,
-        evaluation,
-        compressed(evaluation),
-        max_centres=max_centres,
-        tol=tol,
-        ridge=ridge,
-        max_points=max_points,
-        max_candidates=max_candidates,
-        rng=rng,
-    )

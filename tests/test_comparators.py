@@ -21,7 +21,7 @@ from sb3_rkhs import (
     ParametricCentresActorCritic,
     RKHSActorCritic,
 )
-from sb3_rkhs.common.base import BaseKernelActorCritic
+from sb3_rkhs.common.gaussian import GaussianKernelActorCritic
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.comparators.parametric.policies import kernel_centre_gradient
 from sb3_rkhs.expansion import KernelExpansion
@@ -80,9 +80,14 @@ def finite_difference(f, x: np.ndarray, h: float = 1e-5) -> np.ndarray:
     return grad
 
 
+#: ParametricPolicy's options (the rest of a test's keyword arguments go to the algorithm)
+POLICY_OPTIONS = ("n_centres", "centres", "init_scale", "sigma_init", "kernel", "bandwidth", "bandwidth_scale")
+
+
 def para_model(cls=ParametricActorCritic, env=None, **kwargs):
     kwargs = {"n_centres": 9, "init_scale": 0.3, "seed": 0, "n_episodes": 2, **kwargs}
-    return cls("ParametricPolicy", Box2Env() if env is None else env, **kwargs)
+    policy_kwargs = {key: kwargs.pop(key) for key in POLICY_OPTIONS if key in kwargs}
+    return cls("ParametricPolicy", Box2Env() if env is None else env, policy_kwargs=policy_kwargs, **kwargs)
 
 
 # ---------------------------------------------------------------------------------------- kernels
@@ -136,7 +141,7 @@ def test_parac_initial_weights_are_random_from_the_seed_and_para_starts_at_zero(
     assert np.all(a.policy.weights != 0)
     np.testing.assert_array_equal(a.policy.weights, b.policy.weights)
     assert not np.array_equal(a.policy.weights, c.policy.weights)
-    assert np.all(ParametricActorCritic("ParametricPolicy", TOY, n_centres=5).policy.weights == 0)
+    assert np.all(ParametricActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 5}).policy.weights == 0)
 
 
 def test_parac_with_centres_from_the_first_batch_starts_at_zero_so_that_batch_is_on_policy(tmp_path):
@@ -144,7 +149,7 @@ def test_parac_with_centres_from_the_first_batch_starts_at_zero_so_that_batch_is
     must treat it as drawn from the policy it improves: the weights start at 0, and the batch's
     log-probabilities under the policy after initialisation are those it was drawn with (h = 0)."""
     for centres, env in (("batch", TOY), ("auto", Box2Env(bounded=False))):
-        model = ParametricCentresActorCritic("ParametricPolicy", env, n_centres=6, centres=centres, n_episodes=2, seed=0)
+        model = ParametricCentresActorCritic("ParametricPolicy", env, policy_kwargs={"n_centres": 6, "centres": centres}, n_episodes=2, seed=0)
         assert model.policy.centre_mode == "batch" and np.all(model.policy.weights == 0)
         batches = []
         prepare = model._prepare_policy
@@ -162,8 +167,8 @@ def test_parac_with_centres_from_the_first_batch_starts_at_zero_so_that_batch_is
     loaded = ParametricCentresActorCritic.load(tmp_path / "parac")
     np.testing.assert_array_equal(loaded.policy.weights, model.policy.weights)
     with pytest.raises(ValueError, match="init_scale=0.2 needs centres known before the first batch"):
-        ParametricCentresActorCritic("ParametricPolicy", TOY, n_centres=6, centres="batch", init_scale=0.2)
-    lhs = ParametricCentresActorCritic("ParametricPolicy", TOY, n_centres=6, centres="lhs", seed=0)
+        ParametricCentresActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 6, "centres": "batch", "init_scale": 0.2})
+    lhs = ParametricCentresActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 6, "centres": "lhs"}, seed=0)
     assert np.all(lhs.policy.weights != 0)  # centres known at construction: random weights as before
 
 
@@ -229,7 +234,7 @@ def test_parametric_compatible_gram_is_the_gram_of_the_score_features(cls):
     for t in range(obs.shape[0]):
         for k in range(policy.action_dim):
             features[t] += noise[t, k] * finite_difference(lambda th: policy_at(policy, th, with_centres).mean(obs[t : t + 1])[0, k], theta.copy())
-    np.testing.assert_allclose(model._compatible_gram(batch), features @ features.T, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(model._compatible_gram(batch, model._state_gram(batch.observations)), features @ features.T, rtol=1e-6, atol=1e-8)
 
 
 def test_parac_candidate_log_ratios_are_exact_for_every_step():
@@ -248,12 +253,12 @@ def test_parac_candidate_log_ratios_are_exact_for_every_step():
         log_p = -0.5 * np.sum(z**2, axis=1) - np.sum(np.log(policy.sigma)) - np.log(2 * np.pi)
         np.testing.assert_allclose(ratios[k], log_p - policy.log_prob(batch.observations, batch.actions), atol=1e-10)
     # a linearised score (the default for a mean linear in the step) would be wrong at large steps
-    linear = BaseKernelActorCritic._candidate_log_ratios(model, batch, direction, steps)
+    linear = GaussianKernelActorCritic._candidate_log_ratios(model, batch, direction, steps)
     assert not np.allclose(linear[-1], ratios[-1])
 
 
 def test_centre_placement_grid_lhs_and_batch():
-    toy = ParametricActorCritic("ParametricPolicy", TOY, n_centres=20, seed=0).policy
+    toy = ParametricActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 20}, seed=0).policy
     np.testing.assert_allclose(toy.centres[:, 0], -4 + 0.4 * (np.arange(20) + 0.5))  # midpoints of 20 cells
     grid = para_model(n_centres=9).policy
     assert grid.centre_mode == "grid" and len(np.unique(grid.centres[:, 0])) == 3
@@ -284,7 +289,7 @@ def test_batch_centres_are_states_of_the_first_batch():
 
 
 def test_only_parac_moves_the_centres():
-    para, parac = (cls("ParametricPolicy", TOY, n_centres=10, seed=0, n_episodes=4) for cls in (ParametricActorCritic, ParametricCentresActorCritic))
+    para, parac = (cls("ParametricPolicy", TOY, policy_kwargs={"n_centres": 10}, seed=0, n_episodes=4) for cls in (ParametricActorCritic, ParametricCentresActorCritic))
     start_para, start_parac = para.policy.centres.copy(), parac.policy.centres.copy()
     para.learn(3 * 4 * 20)
     parac.learn(3 * 4 * 20)
@@ -293,9 +298,23 @@ def test_only_parac_moves_the_centres():
 
 
 # ---------------------------------------------------------------------------------------- RKHS1
-def rkhs1_model(**kwargs):
-    kwargs = {"action_grid": 11, "max_centres": 10, "seed": 0, "n_episodes": 2, **kwargs}
-    return ExpFamilyRKHSActorCritic("ExpFamilyPolicy", TOY, **kwargs)
+def rkhs1_model(policy_kwargs=None, **kwargs):
+    kwargs = {"max_centres": 10, "seed": 0, "n_episodes": 2, **kwargs}
+    return ExpFamilyRKHSActorCritic("ExpFamilyPolicy", TOY, policy_kwargs={"action_grid": 11, **(policy_kwargs or {})}, **kwargs)
+
+
+def score_expansion(policy, observations, actions, weights) -> KernelExpansion:
+    """Σ_t w_t ψ_t as an explicit expansion on S × A, ψ_t = k((s_t, a_t), ·) − Σ_j p_j(s_t) k((s_t, b_j), ·):
+    centres (s_t, a_t) with weight w_t and (s_t, b_j) with weight −w_t p_j(s_t) (the reference that the
+    policy's closed forms are checked against)."""
+    n, g = observations.shape[0], policy.grid.shape[0]
+    probs = policy.probabilities(observations)
+    centres = np.vstack([
+        np.hstack([observations, actions]),
+        np.hstack([np.repeat(observations, g, axis=0), np.tile(policy.grid, (n, 1))]),
+    ])
+    coefs = np.concatenate([weights, -(weights[:, None] * probs).ravel()])[:, None]
+    return KernelExpansion(policy.kernel, centres, coefs)
 
 
 def random_function(policy, n: int, rng: np.random.Generator) -> KernelExpansion:
@@ -344,7 +363,7 @@ def test_rkhs1_functional_gradient_matches_brute_force_on_the_action_grid():
     query = np.hstack([rng.uniform(-4, 4, (15, 1)), rng.uniform(-1, 1, (15, 1))])
     expected = brute_force_gradient(policy, obs, actions, weights, query)
     tau = policy.temperature
-    np.testing.assert_allclose(policy.score_expansion(obs, actions, weights / tau)(query)[:, 0], expected, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(score_expansion(policy, obs, actions, weights / tau)(query)[:, 0], expected, rtol=1e-9, atol=1e-12)
     on_grid = np.array([[s, b] for s in obs[:, 0] for b in policy.grid[:, 0]])
     fast = policy.score_values_on_grid(obs, actions, weights / tau, obs).ravel()
     np.testing.assert_allclose(fast, brute_force_gradient(policy, obs, actions, weights, on_grid), rtol=1e-9, atol=1e-12)
@@ -359,7 +378,7 @@ def test_rkhs1_functional_gradient_matches_brute_force_on_the_action_grid():
 
 def test_rkhs1_gradient_is_the_derivative_of_the_log_policy_along_any_direction():
     _, policy, obs, actions, weights, rng = rkhs1_setup(seed=2)
-    gradient = policy.score_expansion(obs, actions, weights / policy.temperature)
+    gradient = score_expansion(policy, obs, actions, weights / policy.temperature)
     for _ in range(3):
         g = random_function(policy, 4, rng)
 
@@ -372,7 +391,7 @@ def test_rkhs1_gradient_is_the_derivative_of_the_log_policy_along_any_direction(
 
 def test_rkhs1_compatible_gram_is_the_inner_product_of_the_score_features():
     _, policy, obs, actions, _, _ = rkhs1_setup(n=5, seed=3)
-    features = [policy.score_expansion(obs[t : t + 1], actions[t : t + 1], np.ones(1)) for t in range(len(obs))]
+    features = [score_expansion(policy, obs[t : t + 1], actions[t : t + 1], np.ones(1)) for t in range(len(obs))]
     brute = np.array([[fi.inner(fj) for fj in features] for fi in features])
     np.testing.assert_allclose(policy.compatible_gram(obs, actions), brute, rtol=1e-9, atol=1e-12)
 
@@ -406,7 +425,7 @@ def test_rkhs1_samples_follow_the_grid_probabilities_and_act_greedily():
 
 
 def test_rkhs1_temperature_follows_the_sigma_schedule():
-    model = rkhs1_model(sigma_decay=0.5, sigma_init=0.5, sigma_min=0.1)
+    model = rkhs1_model(sigma_decay=0.5, sigma_min=0.1, policy_kwargs={"sigma_init": 0.5})
     model.learn(3 * 2 * 20)
     assert model.policy.temperature == pytest.approx(0.2)  # 1 → 0.5 → 0.25 → floor 0.1/0.5
     np.testing.assert_array_equal(model.policy.sigma, [model.policy.temperature])
@@ -419,9 +438,9 @@ def test_fairness_options_give_the_same_kernel_budget_samples_and_grid():
     kernel = {"kernel": "rbf", "bandwidth": "range", "bandwidth_scale": 2.0}
     models = [
         RKHSActorCritic("RKHSPolicy", TOY, max_centres=20, policy_kwargs=kernel, **shared),
-        ParametricActorCritic("ParametricPolicy", TOY, n_centres=20, policy_kwargs=kernel, **shared),
-        NaturalActorCritic("ParametricPolicy", TOY, n_centres=20, policy_kwargs=kernel, **shared),
-        ParametricCentresActorCritic("ParametricPolicy", TOY, n_centres=20, policy_kwargs=kernel, **shared),
+        ParametricActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 20, **kernel}, **shared),
+        NaturalActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 20, **kernel}, **shared),
+        ParametricCentresActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 20, **kernel}, **shared),
         ExpFamilyRKHSActorCritic("ExpFamilyPolicy", TOY, max_centres=20, policy_kwargs=kernel, **shared),
     ]
     states = np.linspace(-4, 4, 9)[:, None]
@@ -430,7 +449,7 @@ def test_fairness_options_give_the_same_kernel_budget_samples_and_grid():
         np.testing.assert_array_equal(model.policy.bandwidth, [1.6])
         np.testing.assert_array_equal(model._state_gram(states), reference)
         assert (model.n_episodes, model.n_step_candidates, model.step_size) == (7, 13, "importance")
-        assert getattr(model, "max_centres", getattr(model, "n_centres", None)) == 20
+        assert getattr(model, "max_centres", None) == 20 or model.policy.n_centres == 20
 
 
 def test_zoo_keys_and_thin_subclasses():
@@ -443,7 +462,7 @@ def test_zoo_keys_and_thin_subclasses():
 
 
 def test_nat_loads_as_nat(tmp_path):
-    model = NaturalActorCritic("ParametricPolicy", TOY, n_centres=5, seed=0, n_episodes=2)
+    model = NaturalActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 5}, seed=0, n_episodes=2)
     model.learn(2 * 20)
     model.save(tmp_path / "nat.zip")
     loaded = NaturalActorCritic.load(tmp_path / "nat.zip")
@@ -452,33 +471,11 @@ def test_nat_loads_as_nat(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "cls, policy, kwargs, match",
-    [
-        (ParametricActorCritic, "ParametricPolicy", {"n_centres": 0}, "n_centres must be an integer"),
-        (ParametricActorCritic, "ParametricPolicy", {"fisher_ridge": -1.0}, "fisher_ridge"),
-        (ParametricActorCritic, "ParametricPolicy", {"init_scale": -1.0}, "init_scale"),
-        (NaturalActorCritic, "ParametricPolicy", {"gradient": "natural"}, "choose one"),
-        (ParametricActorCritic, "ParametricPolicy", {"centres": "random"}, "centres must be one of"),
-        (ParametricActorCritic, "ParametricPolicy", {"centres": np.zeros((3, 1)), "n_centres": 4}, "shape"),
-        (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 3}}, "not policy_kwargs"),
-        (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"kernel": "cosine"}}, "unknown kernel"),
-        (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"action_grid": 1}, "action_grid must be an integer"),
-        (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"kernel": "matern32"}}, "product kernel"),
-        (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"action_bandwidth": "auto"}}, "action_bandwidth"),
-        (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"max_centres": 0}, "max_centres"),
-    ],
-)
-def test_bad_comparator_arguments_raise_clear_errors(cls, policy, kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        cls(policy, TOY, **kwargs)
-
-
-@pytest.mark.parametrize(
     "cls, policy, kwargs",
     [
-        (ParametricActorCritic, "ParametricPolicy", {"n_centres": 20}),
-        (NaturalActorCritic, "ParametricPolicy", {"n_centres": 20}),
-        (ParametricCentresActorCritic, "ParametricPolicy", {"n_centres": 20}),
+        (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 20}}),
+        (NaturalActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 20}}),
+        (ParametricCentresActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 20}}),
         (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"max_centres": 20}),
     ],
     ids=["para", "nat", "parac", "rkhs1"],

@@ -86,10 +86,8 @@ def test_arrays_are_copied_and_read_only():
     assert f.coefs[0, 0] == 1.0
     with pytest.raises(ValueError):
         f.coefs[0, 0] = 2.0
-    state = f.state_dict()
-    state["coefs"][0, 0] = 3.0  # writable copies
-    g = KernelExpansion.from_arrays(KERNEL, **f.state_dict())
-    np.testing.assert_array_equal(g.coefs, f.coefs)
+    with pytest.raises(ValueError):
+        f.centres[0, 0] = 2.0
 
 
 @SETTINGS
@@ -157,35 +155,8 @@ def test_incompatible_kernels_are_rejected():
         f * np.ones(3)
 
 
-def test_compress_merges_duplicates_and_drops_zeros():
-    rng = np.random.default_rng(1)
-    a, b, c, z = rng.normal(size=(4, D))
-    centres = np.array([a, b, a, c, b, z])
-    coefs = rng.normal(size=(6, M))
-    coefs[5] = 0.0  # a centre with zero coefficient
-    coefs[3] = 0.0
-    coefs[3, 1] = 1e-3  # small but non-zero: kept at tol=0, dropped at tol=1e-2
-    f = KernelExpansion(KERNEL, centres, coefs)
-    g = f.compress()
-    np.testing.assert_array_equal(g.centres, [a, b, c])
-    np.testing.assert_allclose(g.coefs, [coefs[0] + coefs[2], coefs[1] + coefs[4], coefs[3]], rtol=1e-15)
-    X = rng.normal(size=(10, D))
-    np.testing.assert_allclose(g(X), f(X), rtol=1e-12, atol=1e-14)
-    assert f.compress(tol=1e-2).n_centres == 2
-    # g - g with distinct centres merges every pair to an exact zero and compresses to nothing
-    assert (g - g).compress().n_centres == 0
-
-
 def test_unique_rows_keeps_first_occurrence_order():
     X = np.array([[2.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.0, 0.0], [1.0, 0.0]])
     first, inverse = unique_rows(X)
     np.testing.assert_array_equal(first, [0, 1, 3])
     np.testing.assert_array_equal(X[first][inverse], X)
-
-
-def test_copy_is_an_equal_independent_expansion():
-    f = KernelExpansion(KERNEL, np.ones((2, D)), np.ones((2, M)))
-    g = f.copy()
-    assert g is not f and g.coefs is not f.coefs
-    np.testing.assert_array_equal(g.centres, f.centres)
-    np.testing.assert_array_equal(g.coefs, f.coefs)

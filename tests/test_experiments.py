@@ -12,7 +12,7 @@ import pytest
 
 from sb3_rkhs.experiments import __main__ as cli
 from sb3_rkhs.experiments.configs import parse_python_kwargs, resolve_algos, resolve_config, resolve_env
-from sb3_rkhs.experiments.grid import Job, budget_grid, paper_grid
+from sb3_rkhs.experiments.grid import EVAL_SEED, Job, budget_grid, env_grid
 from sb3_rkhs.experiments.report import write_report
 from sb3_rkhs.experiments.runner import COLUMNS, is_finished, read_status, run_sweep, write_csv
 from sb3_rkhs.experiments.stats import bootstrap_ci, hold, iqm, mean_se
@@ -28,7 +28,8 @@ CONFIGS = {
     "rkhs_ac.yml": f"{TOY}:\n  n_timesteps: {BUDGET}\n  policy: 'RKHSPolicy'\n  max_centres: 5\n  n_episodes: 4\n",
     "ppo.yml": f"{TOY}:\n  policy: 'MlpPolicy'\n  n_steps: 80\n  batch_size: 40\n  n_epochs: 1\n"
     "  policy_kwargs: \"dict(net_arch=[16])\"\n",
-    "para.yml": f"{TOY}:\n  policy: 'ParametricPolicy'\n  n_centres: 5\n  n_episodes: 4\n  not_a_hyperparameter: 1\n",
+    "para.yml": f"{TOY}:\n  policy: 'ParametricPolicy'\n  policy_kwargs: \"dict(n_centres=5)\"\n  n_episodes: 4\n"
+    "  not_a_hyperparameter: 1\n",
 }
 
 
@@ -40,7 +41,7 @@ def write_configs(folder: Path) -> Path:
 
 
 def tiny_jobs(config_dir: Path, algos: list[str], seeds: int = 1) -> list[Job]:
-    return paper_grid([TOY], algos, seeds, config_dir, eval_every=80, eval_episodes=2)
+    return env_grid([TOY], [(algo, "zoo") for algo in algos], seeds, config_dir, eval_every=80, eval_episodes=2)
 
 
 def read_csv(path: Path) -> tuple[list[str], list[dict[str, str]]]:
@@ -260,22 +261,41 @@ def test_config_sources_and_equal_budgets(tmp_path):
     config_dir = tmp_path / "configs"
     config_dir.mkdir()
     (config_dir / "rkhs_ac.yml").write_text(CONFIGS["rkhs_ac.yml"] + "rkhs/PendulumSwingup-v0:\n  n_timesteps: 5000\n  max_centres: 100\n")
-    # no para.yml: the rkhs_ac entry with the comparator's policy and centre-budget name
+    # no para.yml: the rkhs_ac entry with the comparator's policy and its centre budget where it lives
     para = resolve_config("para", TOY, config_dir)
-    assert para.hyperparams == {"n_timesteps": BUDGET, "policy": "ParametricPolicy", "n_centres": 5, "n_episodes": 4}
+    assert para.hyperparams == {
+        "n_timesteps": BUDGET, "policy": "ParametricPolicy", "policy_kwargs": {"n_centres": 5}, "n_episodes": 4,
+    }
+    # the defaults set: the constructor's defaults, at the env's budget from the zoo set
+    defaults = resolve_config("rkhs_ac", TOY, config_dir, config_set="defaults")
+    assert defaults.hyperparams == {"policy": "RKHSPolicy", "n_timesteps": BUDGET} and "defaults" in defaults.source
+    assert resolve_config("ppo", TOY, config_dir, config_set="defaults").hyperparams["policy"] == "MlpPolicy"
+    # the paper set reads the paper folder
+    (config_dir / "paper").mkdir()
+    (config_dir / "paper" / "rkhs_ac.yml").write_text(f"{TOY}:\n  n_timesteps: 40\n  max_centres: 3\n")
+    paper = resolve_config("rkhs_ac", TOY, config_dir, config_set="paper")
+    assert paper.hyperparams == {"n_timesteps": 40, "max_centres": 3} and "paper" in paper.source
     # PPO: rl_zoo3's tuned Pendulum-v1 entry, at the rkhs_ac budget; on Toy, SB3's defaults
     ppo = resolve_config("ppo", "rkhs/PendulumSwingup-v0", config_dir)
     assert "Pendulum-v1" in ppo.source and ppo.hyperparams["n_timesteps"] == 5000 and ppo.hyperparams["use_sde"] is True
     assert resolve_config("sac", TOY, config_dir, timesteps=77).hyperparams == {"policy": "MlpPolicy", "n_timesteps": 77}
-    jobs = budget_grid([2, 5], ["rkhs_ac", "para"], 2, config_dir)
+    jobs = budget_grid([2, 5], [("rkhs_ac", "zoo"), ("para", "zoo")], 2, config_dir)
     assert [(j.algo, j.budget, j.seed) for j in jobs][:3] == [("rkhs_ac", 2, 0), ("rkhs_ac", 2, 1), ("para", 2, 0)]
-    assert jobs[0].hyperparams["max_centres"] == 2 and jobs[2].hyperparams["n_centres"] == 2
+    assert jobs[0].hyperparams["max_centres"] == 2 and jobs[2].hyperparams["policy_kwargs"]["n_centres"] == 2
     assert jobs[0].csv_path(tmp_path) == tmp_path / "budget/toy/rkhs_ac/centres_2/seed_0.csv"
+    # labels and evaluation seeds
+    per_seed = env_grid([TOY], [("rkhs_ac", "defaults")], 2, config_dir, eval_seeding="per_seed")
+    assert [j.name for j in per_seed] == ["toy/rkhs_ac-defaults/seed_0", "toy/rkhs_ac-defaults/seed_1"]
+    assert [j.eval_seed for j in per_seed] == [EVAL_SEED, EVAL_SEED + 1]
+    assert [j.eval_seed for j in jobs[:2]] == [EVAL_SEED, EVAL_SEED]
 
 
 def test_bad_names_list_the_valid_ones(capsys):
-    with pytest.raises(ValueError, match="valid: toy .*mountaincar"):
+    with pytest.raises(ValueError, match="toy .*mountaincar.* nor a registered Gymnasium id"):
         resolve_env("cartpole")
+    assert resolve_env("Pendulum-v1") == "Pendulum-v1"
+    with pytest.raises(ValueError, match="unknown config set 'tuned'"):
+        resolve_algos(["rkhs_ac:tuned"])
     with pytest.raises(ValueError, match="valid: rkhs_ac, para, nat, parac, rkhs1, ppo, sac"):
         resolve_algos(["rkhs_ac", "dqn"])
     with pytest.raises(SystemExit) as exit_info:
@@ -295,7 +315,7 @@ def test_a_controller_missing_from_algos_is_skipped_with_a_message(monkeypatch):
     import sb3_rkhs
 
     monkeypatch.delitem(sb3_rkhs.ALGOS, "rkhs1")
-    assert resolve_algos(["rkhs_ac", "rkhs1"]) == (["rkhs_ac"], ["skipping rkhs1: not in sb3_rkhs.ALGOS yet"])
+    assert resolve_algos(["rkhs_ac", "rkhs1"]) == ([("rkhs_ac", "zoo")], ["skipping rkhs1: not in sb3_rkhs.ALGOS yet"])
 
 
 class _RandomLengthEnv(gym.Env):
@@ -387,8 +407,8 @@ def test_sigterm_stops_the_sweep_and_its_workers(tmp_path):
     )
     script = (
         "from pathlib import Path\n"
-        "from sb3_rkhs.experiments import paper_grid, run_sweep\n"
-        f"jobs = paper_grid(['{TOY}'], ['rkhs_ac'], 2, Path(r'{tmp_path / 'configs'}'), eval_every=10**9, eval_episodes=1)\n"
+        "from sb3_rkhs.experiments import env_grid, run_sweep\n"
+        f"jobs = env_grid(['{TOY}'], [('rkhs_ac', 'zoo')], 2, Path(r'{tmp_path / 'configs'}'), eval_every=10**9, eval_episodes=1)\n"
         f"run_sweep(jobs, Path(r'{tmp_path / 'results'}'), workers=2)\n"
     )
     driver = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)

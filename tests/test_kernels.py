@@ -83,15 +83,6 @@ def test_cross_gram_is_consistent_with_the_square_gram(data, name):
     X, bandwidth = data
     kernel = ScalarKernel(name, bandwidth)
     np.testing.assert_allclose(kernel(X, X), kernel(X), rtol=1e-12, atol=0)
-    np.testing.assert_array_equal(kernel.diag(X), np.ones(X.shape[0]))
-
-
-def test_paired_equals_the_diagonal_of_the_cross_gram():
-    rng = np.random.default_rng(2)
-    X, Y = rng.normal(size=(7, 3)), rng.normal(size=(7, 3))
-    for name in ("rbf", "laplacian", "matern32"):
-        kernel = ScalarKernel(name, np.array([0.3, 1.0, 2.0]))
-        np.testing.assert_allclose(kernel.paired(X, Y), np.diag(kernel(X, Y)), rtol=1e-12)
 
 
 def test_median_bandwidth_known_answer_and_fallbacks():
@@ -139,7 +130,7 @@ def test_scalar_kernel_bandwidth_handling():
     assert isotropic.n_features is None
     for d in (1, 2, 5):
         X, Y = rng.normal(size=(3, d)), rng.normal(size=(4, d))
-        np.testing.assert_allclose(isotropic(X, Y), rbf_kernel(X, Y, 0.5))
+        np.testing.assert_allclose(isotropic(X, Y), _brute_force(X, Y, [0.5] * d, "rbf"), rtol=1e-12, atol=1e-15)
     per_dim = ScalarKernel("rbf", np.array([0.5, 2.0]))
     assert per_dim.n_features == 2
     assert per_dim(rng.normal(size=(3, 2))).shape == (3, 3)
@@ -190,7 +181,7 @@ def test_separable_kernel_validation():
         SeparableKernel(scalar, np.eye(2), action_dim=3)
     with pytest.raises(ValueError, match="B must contain only finite values"):
         SeparableKernel(scalar, np.array([[np.inf]]))
-    with pytest.raises(ValueError, match="action_dim must be a positive integer"):
+    with pytest.raises(ValueError, match="action_dim must be an integer >= 1"):
         SeparableKernel(scalar, action_dim=0)
     # rounding-level asymmetry and negative eigenvalues are accepted (and B is symmetrised)
     B = np.array([[1.0, 0.5 + 1e-12], [0.5, 0.25]])

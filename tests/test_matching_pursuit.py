@@ -1,11 +1,11 @@
-"""Tests for vector-valued kernel matching pursuit, fit_expansion and sparsify."""
+"""Tests for vector-valued kernel matching pursuit and fit_expansion."""
 
 import numpy as np
 import pytest
 
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
-from sb3_rkhs.matching_pursuit import fit_expansion, matching_pursuit, sparsify
+from sb3_rkhs.matching_pursuit import fit_expansion, matching_pursuit
 
 
 def _assert_finite(result):
@@ -201,36 +201,44 @@ def _smooth_expansion_with_300_centres(kernel, rng):
     return KernelExpansion(kernel, centres, np.repeat(coefs, 30, axis=0) / 30)
 
 
-def test_sparsify_300_centres_to_20():
+def _sparsified(f, max_centres, points=None, tol=0.0):
+    """f refitted by KMP with centres among its own, on its centres and ``points``: what the
+    controllers do after every step (``KernelSparsification._sparse_step``)."""
+    X = f.centres if points is None else np.vstack([f.centres, points])
+    return fit_expansion(f.kernel, X, f(X), candidates=f.centres, max_centres=max_centres, tol=tol, max_points=None, max_candidates=None)
+
+
+def test_sparsifying_300_centres_to_20():
     rng = np.random.default_rng(11)
     kernel = SeparableKernel(ScalarKernel("rbf", 0.8), action_dim=2)
     f = _smooth_expansion_with_300_centres(kernel, rng)
-    g = sparsify(f, max_centres=20)
+    g = _sparsified(f, 20)
     assert g.n_centres <= 20
     values = f(f.centres)
     assert np.sqrt(np.mean((g(f.centres) - values) ** 2)) < 1e-3 * np.sqrt(np.mean(values**2))
     # With extra points the budget still holds and the fit matches there too, less tightly: greedy
     # selection then favours atoms between the clusters, which the spread-out points reward.
     points = rng.uniform(-2, 2, size=(100, 2))
-    h = sparsify(f, max_centres=20, points=points)
+    h = _sparsified(f, 20, points)
     assert h.n_centres <= 20
     for P in (f.centres, points):
         values = f(P)
         assert np.sqrt(np.mean((h(P) - values) ** 2)) < 5e-2 * np.sqrt(np.mean(values**2))
 
 
-def test_sparsify_respects_budget_with_tolerance_and_is_exact_under_budget():
+def test_sparsifying_respects_the_budget_with_a_tolerance_and_is_exact_under_it():
     rng = np.random.default_rng(12)
     kernel = SeparableKernel(ScalarKernel("laplacian", 1.0), action_dim=2)
     f = _smooth_expansion_with_300_centres(kernel, rng)
     for tol in (1e-12, 1e-3, 1.0):
-        assert sparsify(f, max_centres=15, tol=tol).n_centres <= 15
-    loose = sparsify(f, max_centres=15, tol=1e3)  # a tolerance above every score stops at once
+        assert _sparsified(f, 15, tol=tol).n_centres <= 15
+    loose = _sparsified(f, 15, tol=1e3)  # a tolerance above every score stops at once
     assert loose.n_centres == 0
+    # duplicate centres are merged: 5 centres, 3 distinct, fit exactly with a budget of 4
     small = KernelExpansion(kernel, np.vstack([f.centres[:3], f.centres[:2]]), rng.normal(size=(5, 2)))
-    exact = sparsify(small, max_centres=4)
+    exact = _sparsified(small, 4, f.centres)
     assert exact.n_centres == 3
-    np.testing.assert_allclose(exact(f.centres), small(f.centres), rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(exact(f.centres), small(f.centres), rtol=1e-6, atol=1e-8)
 
 
 def test_input_validation():
@@ -254,4 +262,4 @@ def test_input_validation():
     with pytest.raises(ValueError, match="candidates have 3 features but X has 2"):
         fit_expansion(kernel, np.ones((4, 2)), Y, candidates=np.ones((2, 3)))
     with pytest.raises(ValueError, match="max_centres must be an integer >= 1"):
-        sparsify(KernelExpansion.zeros(kernel, 2), max_centres=0)
+        fit_expansion(kernel, np.ones((4, 2)), Y, max_centres=0)

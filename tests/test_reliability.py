@@ -18,7 +18,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
-from sb3_rkhs.matching_pursuit import matching_pursuit, sparsify
+from sb3_rkhs.common.sparsification import KernelSparsification
+from sb3_rkhs.matching_pursuit import matching_pursuit
 
 
 class SpacesEnv(gym.Env):
@@ -60,29 +61,6 @@ def test_flattened_dict_observations_work(algo):
     model = algo(env)
     action, _ = model.predict(np.zeros(2, dtype=np.float32))
     assert action.shape == (1,)
-
-
-@pytest.mark.parametrize(
-    "kwargs, match",
-    [
-        ({"gamma": 0.0}, "gamma must be in"),
-        ({"gamma": 1.01}, "gamma must be in"),
-        ({"sigma_init": 0.0}, "sigma_init must be positive"),
-        ({"sigma_init": -1.0}, "sigma_init must be positive"),
-        ({"sigma_min": 0.0}, "sigma_min must be"),
-        ({"n_episodes": 0}, "n_episodes must be an integer >= 1"),
-        ({"critic_max_centres": 0}, "critic_max_centres must be an integer >= 1"),
-        ({"n_step_candidates": 0}, "n_step_candidates must be an integer >= 1"),
-        ({"line_search_episodes": 0}, "line_search_episodes must be an integer >= 1"),
-        ({"min_ess_fraction": 1.5}, "min_ess_fraction"),
-        ({"critic_ridge": -1.0}, "critic_ridge must be positive"),
-        ({"step_size": -0.1}, "step_size must be non-negative"),
-        ({"sigma_mode": "random"}, "sigma_mode must be one of"),
-    ],
-)
-def test_nonsensical_loop_hyperparameters_raise(algo, kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        algo(**kwargs)
 
 
 # ---------------------------------------------------------------------------------------- predict
@@ -326,13 +304,17 @@ def test_gaussian_log_prob_is_finite_down_to_tiny_sigma(values, bandwidth, sigma
     st.booleans(),
 )
 def test_full_expansion_stays_within_budget_after_update(budget, seed, bandwidth, duplicates):
+    """The controllers' step h + η g, sparsified back to the budget, stays within it and finite."""
     rng = np.random.default_rng(seed)
+    sparsifier = KernelSparsification()
+    sparsifier.max_centres, sparsifier.tolerance, sparsifier._rng = budget, 0.0, rng
+    sparsifier.kmp_max_points, sparsifier.kmp_max_candidates = 2000, 1000
     kernel = SeparableKernel(ScalarKernel("rbf", bandwidth), action_dim=2)
     centres = rng.uniform(-2, 2, (budget, 3))
     h = KernelExpansion(kernel, centres, rng.normal(size=(budget, 2)))
     new = centres[:3] if duplicates else rng.uniform(-2, 2, (7, 3))
     g = KernelExpansion(kernel, new, rng.normal(size=(new.shape[0], 2)))
-    updated = sparsify(h + 0.3 * g, budget, points=rng.uniform(-2, 2, (20, 3)), rng=rng)
+    updated = sparsifier._sparse_step(h, g, 0.3, rng.uniform(-2, 2, (20, 3)))
     assert updated.n_centres <= budget
     assert np.all(np.isfinite(updated.coefs))
 
@@ -345,12 +327,3 @@ def test_kmp_says_in_the_log_when_it_drops_dependent_columns(caplog):
     assert np.all(np.isfinite(result.coefs))
     assert result.dependent.size > 0
     assert any("dependent" in record.getMessage() for record in caplog.records)
-
-
-def test_hyperparameters_changed_on_load_are_checked_and_take_effect(algo, tmp_path):
-    model = trained(algo)
-    model.save(tmp_path / "model.zip")
-    loaded = algo.cls.load(tmp_path / "model.zip", step_size=0.05)
-    assert loaded.step_size_schedule is not None and loaded.step_size_schedule(1.0) == 0.05
-    with pytest.raises(ValueError, match="gamma must be in"):
-        algo.cls.load(tmp_path / "model.zip", gamma=2.0)

@@ -20,6 +20,8 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 
+from sb3_rkhs import ExpFamilyRKHSActorCritic, RKHSActorCritic
+
 
 class StepRecorder(BaseCallback):
     """Records every reward and the step counter, and can stop training at a given call."""
@@ -112,16 +114,14 @@ def test_logger_outputs_and_tensorboard_tags(algo, tmp_path):
     acc = EventAccumulator(events[0])
     acc.Reload()
     tags = set(acc.Tags()["scalars"])
-    expected = {
-        "rollout/ep_rew_mean",
-        "train/n_centres",
-        "train/sigma",
-        "train/step_size",
-        "train/grad_rkhs_norm",
-        "train/critic_r2",
-        "time/fps",
-    }
-    assert expected <= tags, expected - tags
+    expected = {"rollout/ep_rew_mean", "train/n_centres", "train/step_size", "train/critic_r2", "time/fps"}
+    # each representation logs the norms of its own geometry and its own exploration scale
+    own = {
+        RKHSActorCritic: {"train/sigma", "train/grad_rkhs_norm", "train/h_rkhs_norm"},
+        ExpFamilyRKHSActorCritic: {"train/temperature", "train/grad_rkhs_norm", "train/f_rkhs_norm"},
+    }.get(algo.cls, {"train/sigma", "train/grad_norm", "train/weight_norm"})
+    assert expected | own <= tags, (expected | own) - tags
+    assert not ({"train/sigma", "train/temperature", "train/grad_norm", "train/grad_rkhs_norm"} - own) & tags
 
 
 def test_tensorboard_log_argument_writes_event_file(algo, tmp_path):

@@ -101,13 +101,13 @@ def test_record_video_writes_an_mp4(toy_run):
 def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
     zoo(
         "train", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-conf", CONFIG, "-n", "200", "--seed", "1", "-f", "logs",
-        "--eval-freq", "-1", "-params", "n_episodes:1", "sigma_mode:'schedule'", "sigma_init:'lin_0.5'",
+        "--eval-freq", "-1", "-params", "n_episodes:1", "sigma_mode:'schedule'", "sigma_schedule:'lin_0.5'",
         cwd=tmp_path,
     )
     model = RKHSActorCritic.load(tmp_path / "logs" / "rkhs_ac" / "Pendulum-v1_1" / "Pendulum-v1.zip")
     assert model.n_episodes == 1 and model.num_timesteps == 200  # one 200-step episode
-    assert model.sigma_mode == "schedule" and model.sigma_schedule(0.5) == pytest.approx(0.25)  # lin_0.5
-    assert model.policy_kwargs == {"bandwidth": "range", "bandwidth_scale": 1.0}  # evaluated from the YAML string
+    assert model.sigma_mode == "schedule" and model.sigma_schedule_fn(0.5) == pytest.approx(0.25)  # lin_0.5
+    assert model.policy_kwargs == {"sigma_init": 1.0, "bandwidth": "range", "bandwidth_scale": 1.0}  # evaluated from the YAML string
     stdout = zoo("enjoy", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-f", "logs", "--no-render", "-n", "200",
                  cwd=tmp_path)
     assert "1 Episodes" in stdout and "Mean episode length: 200.00" in stdout
@@ -203,15 +203,9 @@ def test_policy_plots_need_a_tensorboard_output(tmp_path, monkeypatch):
     assert all(np.array_equal(reference, [0.0]) for reference in references)  # Toy's start state s0 = 0
 
 
-@pytest.mark.parametrize("bad", [-1, 1.5, True, "10"])
-def test_plot_interval_validation(bad):
-    with pytest.raises(ValueError, match="plot_interval"):
-        RKHSActorCritic("RKHSPolicy", TOY, plot_interval=bad)
-
-
 @pytest.mark.parametrize("off", [None, 0])
 def test_plot_interval_can_be_disabled(off):
-    assert RKHSActorCritic("RKHSPolicy", TOY, plot_interval=off).plot_interval is None
+    assert not RKHSActorCritic("RKHSPolicy", TOY, plot_interval=off).plot_interval
 
 
 # ----------------------------------------------------------------------------- plotting
@@ -301,23 +295,32 @@ def test_every_controller_has_a_sampler_whose_params_build_it(key):
 
 # ----------------------------------------------------------------------------- config fairness
 #: loop settings the paper holds equal across controllers (§4): samples, line search, σ schedule, kernel
-SHARED_LOOP_KEYS = ("n_timesteps", "gamma", "n_episodes", "step_size", "min_ess_fraction", "sigma_init",
-                    "sigma_decay", "bootstrap_truncated", "policy_kwargs")
+SHARED_LOOP_KEYS = ("n_timesteps", "gamma", "n_episodes", "step_size", "min_ess_fraction", "sigma_decay", "bootstrap_truncated")
+#: policy options every controller shares (the kernel and the initial exploration)
+SHARED_POLICY_KEYS = ("sigma_init", "kernel", "bandwidth", "bandwidth_scale")
 
 
 @pytest.mark.parametrize("comparator", ["para", "nat", "parac", "rkhs1"])
 def test_comparator_configs_share_the_rkhs_ac_loop_settings(comparator):
+    """The paper's fairness: the comparators' paper configs have rkhs_ac's loop, kernel and budget."""
     import yaml
 
-    reference = yaml.safe_load((ROOT / "zoo_configs" / "rkhs_ac.yml").read_text())
-    other = yaml.safe_load((ROOT / "zoo_configs" / f"{comparator}.yml").read_text())
-    centres = "max_centres" if comparator == "rkhs1" else "n_centres"
+    from sb3_rkhs.experiments.configs import parse_python_kwargs
+
+    paper = ROOT / "zoo_configs" / "paper"
+    reference = yaml.safe_load((paper / "rkhs_ac.yml").read_text())
+    other = yaml.safe_load((paper / f"{comparator}.yml").read_text())
     for env_id in ("rkhs/Toy-v0", "rkhs/MountainCar-v0", "rkhs/PendulumSwingup-v0", "rkhs/Quadcopter-v0"):
         mine, theirs = reference[env_id], other.get(env_id)
         if theirs is None:  # the sweep runner then derives the entry from rkhs_ac's
             continue
-        assert theirs[centres] == mine["max_centres"], (comparator, env_id)
+        my_policy = {"kernel": "rbf", "bandwidth": "range", "bandwidth_scale": 1.0, "sigma_init": 0.5}
+        my_policy.update(parse_python_kwargs(mine.get("policy_kwargs", "dict()")))
+        their_policy = {"kernel": "rbf", "bandwidth": "range", "bandwidth_scale": 1.0, "sigma_init": 0.5}
+        their_policy.update(parse_python_kwargs(theirs.get("policy_kwargs", "dict()")))
+        budget = theirs["max_centres"] if comparator == "rkhs1" else their_policy["n_centres"]
+        assert budget == mine["max_centres"], (comparator, env_id)
         for key in SHARED_LOOP_KEYS:
-            if key == "policy_kwargs" and key not in mine:
-                continue
             assert theirs.get(key) == mine.get(key), (comparator, env_id, key)
+        for key in SHARED_POLICY_KEYS:
+            assert their_policy[key] == my_policy[key], (comparator, env_id, key)

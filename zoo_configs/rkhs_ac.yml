@@ -2,14 +2,16 @@
 #   python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -conf zoo_configs/rkhs_ac.yml -tb runs/
 #
 # Keys other than n_timesteps, n_envs, env_kwargs, normalize, env_wrapper and callback go to the
-# RKHSActorCritic constructor (see its docstring). policy_kwargs is a Python expression that the zoo
-# evaluates, e.g. "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)". The zoo converts
-# only its own schedule keys (learning_rate, clip_range, ...); step_size and sigma_init take
-# "lin_X" strings themselves (sigma_init needs sigma_mode: schedule), e.g.
+# RKHSActorCritic constructor (see its docstring). policy_kwargs (what the policy is: kernel,
+# bandwidth, B, the initial sigma_init) is a Python expression that the zoo evaluates, e.g.
+# "dict(kernel='rbf', bandwidth='range', sigma_init=0.5)". The zoo converts only its own schedule
+# keys (learning_rate, clip_range, ...); step_size and sigma_schedule take "lin_X" strings
+# themselves (sigma_schedule needs sigma_mode: schedule), e.g.
 #   sigma_mode: schedule
-#   sigma_init: lin_0.5
-# -optimize samples bandwidth_scale (in policy_kwargs, which then replaces the entry's), sigma_init,
-# sigma_decay, n_episodes, max_centres, tolerance, step_size and min_ess_fraction (sb3_rkhs/hyperparams.py).
+#   sigma_schedule: lin_0.5
+# -optimize samples bandwidth_scale and sigma_init (in policy_kwargs, which then replaces the
+# entry's), sigma_decay, n_episodes, max_centres, tolerance, step_size and min_ess_fraction
+# (sb3_rkhs/hyperparams.py).
 # Centre budgets and gamma are the paper's; the horizons are set by the envs' registration.
 
 # Measured with `python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5` (every env step
@@ -25,8 +27,8 @@ rkhs/Toy-v0:
   gamma: 0.99
   n_episodes: 10
   step_size: 'importance'
-  sigma_init: 0.5
   sigma_decay: 0.93
+  policy_kwargs: "dict(sigma_init=0.5)"
 
 # MountainCar, seeds 0-4, 200k env steps, deterministic evaluation on 1000 episodes every 10k steps
 # (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 18.41, 18.61, 19.15,
@@ -47,10 +49,11 @@ rkhs/MountainCar-v0:
   n_episodes: 20    # 10 episodes per iteration gave noisy gradients and curves that peaked then fell
   step_size: 'importance'
   min_ess_fraction: 0.45  # the IS line search may not rely on fewer than 9 of the 20 episodes
-  sigma_init: 2.0   # 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
   sigma_decay: 0.99
   tolerance: 0.0    # always use the whole budget of 50 centres
   bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
+  # sigma_init 2.0: 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
+  policy_kwargs: "dict(sigma_init=2.0)"
 
 # PendulumSwingup, seeds 0-4, 1M env steps, deterministic evaluation on 50 episodes every 52k steps
 # (python benchmarks/zoo_targets.py --envs pendulum --seeds 5): final discounted returns 64.3, 63.8,
@@ -68,9 +71,10 @@ rkhs/PendulumSwingup-v0:
   n_episodes: 10
   step_size: 'importance'
   min_ess_fraction: 0.45
-  sigma_init: 1.0   # one half-range (3 N m)
   sigma_decay: 0.99  # 0.985 plateaued at 52 discounted on seed 0; 0.98 at 45
   tolerance: 0.0    # use all 100 centres (the default tolerance 1e-4 kept only 14-16)
+  # sigma_init 1.0: one half-range (3 N m)
+  policy_kwargs: "dict(sigma_init=1.0)"
 
 # Quadcopter race, seeds 0-4, 30k env steps, deterministic evaluation on 10 episodes every 3k steps
 # (python benchmarks/zoo_targets.py --envs quadcopter --seeds 5 --quadcopter-steps 30000
@@ -87,14 +91,13 @@ rkhs/Quadcopter-v0:
   n_episodes: 10
   step_size: 'importance'
   min_ess_fraction: 0.6
-  sigma_init: 0.5
   sigma_decay: 0.97
   tolerance: 0.0
   # Per-dimension bandwidths in the state's units (px, py, pz m; φ, θ, ψ rad; u, v, w m/s; p, q, r
   # rad/s; F N): the kernel resolves position at 1 m and velocity at 2 m/s and is nearly flat in
   # attitude, rates and thrust. "range" (10 m in position) could not tell the start from the
   # target: 3 seeds at 30k steps ended at 19.3 mean with bandwidth_scale 3, against 35.9 with these.
-  policy_kwargs: "dict(bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"
+  policy_kwargs: "dict(sigma_init=0.5, bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"
 
 # A standard Gymnasium task (horizon 200), to show that any Box-action env works. Measured on one
 # seed only (seed 0, 10 evaluation episodes every 20k steps): -1071.7 at the start, -232.7 at 40k,
@@ -108,7 +111,6 @@ Pendulum-v1:
   n_episodes: 10
   step_size: 'importance'
   min_ess_fraction: 0.45
-  sigma_init: 1.0
   sigma_decay: 0.98
   tolerance: 0.0
-  policy_kwargs: "dict(bandwidth='range', bandwidth_scale=1.0)"
+  policy_kwargs: "dict(sigma_init=1.0, bandwidth='range', bandwidth_scale=1.0)"

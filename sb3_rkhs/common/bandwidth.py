@@ -101,8 +101,12 @@ class StateBandwidthMixin:
         assert kernel is not None, "the kernel bandwidth is resolved from the first batch; call initialize()"
         return kernel(X, Y)
 
-    def initialize(self, observations: np.ndarray) -> None:
-        """Resolve a data-dependent bandwidth from the first batch of states (no-op once known)."""
+    def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:
+        """Resolve a data-dependent bandwidth from the first batch of states (no-op once known).
+
+        :param observations: (N, d) states of the first batch
+        :param rng: unused here (policies that draw centres from the batch use it)
+        """
         if self.bandwidth is None:
             self._resolve_bandwidth(observations)
 

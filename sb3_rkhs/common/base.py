@@ -1,10 +1,18 @@
 """The compatible actor-critic loop (paper Algorithm 1), written once for every kernel controller.
 
 :class:`BaseKernelActorCritic` is a Stable-Baselines3 ``BaseAlgorithm`` with a non-parametric
-policy. One iteration collects whole episodes, computes returns-to-go, fits the baseline and the
-compatible critic, asks the subclass for the policy-gradient direction, picks a step size, lets the
-subclass apply the step, and updates σ. Subclasses differ only in the policy representation: they
-implement the few hooks marked "policy representation" below.
+policy. It knows nothing of the policy's form: one iteration collects whole episodes, computes
+returns-to-go, fits the baseline and the compatible critic on the Gram matrix the representation
+gives, asks the representation for the policy-gradient direction, picks a step size (on the
+grid, by importance sampling on the batch, by fresh rollouts, or fixed), and lets the
+representation apply the step and update its exploration. The representation hooks are the
+abstract methods below; :class:`~sb3_rkhs.common.gaussian.GaussianKernelActorCritic` implements
+the ones every Gaussian policy N(c + h(s), diag σ²) shares.
+
+Like SB3's ``OnPolicyAlgorithm``, :meth:`BaseKernelActorCritic.learn` alternates
+:meth:`~BaseKernelActorCritic.collect_rollouts` (env steps) and :meth:`~BaseKernelActorCritic.train`
+(a pure update); the one other phase that steps the env, the rollout line search, is a step of
+the loop between the two.
 """
 
 import io
@@ -16,6 +24,7 @@ import zipfile
 import zlib
 from abc import abstractmethod
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -25,14 +34,16 @@ from stable_baselines3.common.base_class import BaseAlgorithm, maybe_make_env
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
-from stable_baselines3.common.utils import safe_mean
+from stable_baselines3.common.utils import FloatSchedule, safe_mean
 from threadpoolctl import threadpool_limits
 
-from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CriticFit, compatible_gram, fit_critic
+from sb3_rkhs.common.constants import SEED_BOUND
+from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CriticFit, fit_critic
 from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
 from sb3_rkhs.common.policies import BaseKernelPolicy, check_box_spaces
 from sb3_rkhs.common.rollout import EpisodeBatch, discounted_returns
-from sb3_rkhs.common.schedules import SIGMA_MODES, as_schedule, log_sigma_gradient
+from sb3_rkhs.common.schedules import SIGMA_MODES, as_schedule
+from sb3_rkhs.common.validation import check_choice, check_int, check_positive, check_real
 
 SelfBaseKernelActorCritic = TypeVar("SelfBaseKernelActorCritic", bound="BaseKernelActorCritic")
 
@@ -40,12 +51,33 @@ STEP_SIZE_MODES = ("importance", "line_search")
 GRADIENTS = ("vanilla", "natural")
 
 
-class BaseKernelActorCritic(BaseAlgorithm):
-    """Compatible actor-critic with a Gaussian policy N(c + h(s), diag σ²) (paper Algorithm 1).
+@dataclass
+class GradientEstimate:
+    """What one batch says about the policy gradient: the critic's fit and the step direction.
 
-    Step sizes are expressed in action half-ranges: the gradient direction is normalised so that
-    its largest change of the mean over the batch's states is one half-range of that action
-    dimension, and η is the step in those units. This makes one grid serve every task.
+    :param fit: the baseline and compatible critic fitted on the batch
+    :param direction: the policy-gradient direction in the representation's space
+    :param scale: change of the policy per unit step along ``direction``, in the representation's
+        step unit (the grid's and a fixed step's unit); steps are ``η / scale``
+    """
+
+    fit: CriticFit
+    direction: Any
+    scale: float
+
+    @property
+    def usable(self) -> bool:
+        """Whether the direction moves the policy at all (a zero or non-finite scale is no step)."""
+        return bool(self.scale > 0 and np.isfinite(self.scale))
+
+
+class BaseKernelActorCritic(BaseAlgorithm):
+    """Compatible actor-critic with a non-parametric policy (paper Algorithm 1).
+
+    Step sizes are in the representation's unit: the gradient direction is normalised so that
+    one unit step changes the policy by one unit over the batch's states (for the Gaussian
+    policies, the largest change of the mean is one action half-range), and η is the step in
+    those units. This makes one grid serve every task.
 
     :param policy: the policy class or its registered name
     :param env: the environment (a Gymnasium env, a VecEnv or a registered id)
@@ -60,10 +92,13 @@ class BaseKernelActorCritic(BaseAlgorithm):
     :param line_search_deterministic: score rollout candidates with their mean action (True) or by sampling
     :param min_ess_fraction: the importance line search considers candidates only until the
         effective sample size of the episode weights falls below this fraction of the episodes
-    :param sigma_init: initial σ as a fraction of each action half-range; with ``sigma_mode="schedule"``
-        a schedule (callable or ``"lin_X"``) of that fraction
-    :param sigma_mode: ``"decay"`` (σ ← max(σ_min, σ·decay) per iteration), ``"schedule"``, or
-        ``"gradient"`` (a likelihood-ratio step on log σ)
+    :param sigma_mode: how the exploration scale (σ, or RKHS1's temperature) changes after each
+        update: ``"decay"`` (σ ← max(σ_min, σ·decay)), ``"schedule"`` (σ follows ``sigma_schedule``)
+        or ``"gradient"`` (a likelihood-ratio step on log σ)
+    :param sigma_schedule: with ``sigma_mode="schedule"``, σ as a fraction of each action
+        half-range after each update: a float, an SB3 schedule of the remaining progress, or
+        ``"lin_X"``; the first batch is collected with the policy's initial σ (``sigma_init`` in
+        ``policy_kwargs``), so give it the schedule's starting value
     :param sigma_decay: multiplicative σ decay per iteration, in (0, 1]
     :param sigma_min: floor of σ as a fraction of the half-range
     :param sigma_lr: step on log σ in ``"gradient"`` mode
@@ -71,15 +106,16 @@ class BaseKernelActorCritic(BaseAlgorithm):
     :param critic: ``"ridge"`` or ``"kmp"`` (kernel matching pursuit) fit of the compatible critic
     :param critic_ridge: ridge of the critic fit, in units of the return variance
     :param critic_max_centres: budget of points of the KMP critic
-    :param gradient: ``"vanilla"`` (paper eq. 12, coefficients Â(z_t)Σ⁻¹(a_t − h(s_t))) or
+    :param gradient: ``"vanilla"`` (paper eq. 12, coefficients Â(z_t)∇ log π(a_t|s_t)) or
         ``"natural"`` (the compatible critic's weights, the natural gradient; Kakade 2001)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated, not terminated
     :param n_threads: BLAS threads used during ``learn`` (None: the library default). The default, 1,
         is deliberate: the linear algebra here is small to medium sized, and several BLAS threads
         competing with other processes on few cores (parallel runs, a sweep with one process per
-        core) are many times slower than one (measured on this project's 2-core machine: a 200×200
-        Cholesky took 0.7 s with two threads under load and 2 ms with one)
-    :param policy_kwargs: keyword arguments of the policy (the representation: kernel, bandwidth, B, ...)
+        core) are many times slower than one (measured on a 2-core machine: a 200×200 Cholesky
+        took 0.7 s with two threads under load and 2 ms with one)
+    :param policy_kwargs: keyword arguments of the policy: what the policy *is* (its kernel,
+        bandwidth, centres, initial σ, ...); how it learns is this constructor's
     :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``
     :param tensorboard_log: TensorBoard log folder
     :param seed: random seed
@@ -102,8 +138,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
         line_search_episodes: int = 1,
         line_search_deterministic: bool = True,
         min_ess_fraction: float = 0.3,
-        sigma_init: float | str | Schedule = 0.5,
         sigma_mode: str = "decay",
+        sigma_schedule: float | str | Schedule | None = None,
         sigma_decay: float = 0.93,
         sigma_min: float = 0.02,
         sigma_lr: float = 0.1,
@@ -143,10 +179,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.step_size = step_size
         self.n_step_candidates = n_step_candidates
         self.line_search_episodes = line_search_episodes
-        self.line_search_deterministic = bool(line_search_deterministic)
+        self.line_search_deterministic = line_search_deterministic
         self.min_ess_fraction = min_ess_fraction
-        self.sigma_init = sigma_init
         self.sigma_mode = sigma_mode
+        self.sigma_schedule = sigma_schedule
         self.sigma_decay = sigma_decay
         self.sigma_min = sigma_min
         self.sigma_lr = sigma_lr
@@ -155,9 +191,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.critic_ridge = critic_ridge
         self.critic_max_centres = critic_max_centres
         self.gradient = gradient
-        self.bootstrap_truncated = bool(bootstrap_truncated)
+        self.bootstrap_truncated = bootstrap_truncated
         self.n_threads = n_threads
-        self._check_hyperparameters()
 
         self._rng: np.random.Generator | None = None
         self._value_centres: np.ndarray | None = None
@@ -169,66 +204,76 @@ class BaseKernelActorCritic(BaseAlgorithm):
             self._setup_model()
 
     # ================================================================= setup and persistence
-    def _check_hyperparameters(self) -> None:
-        """Validate the hyperparameters (ValueError naming the problem) and derive the schedules.
+    def _validate_hyperparameters(self) -> None:
+        """Validate the loop's hyperparameters (a ValueError naming the problem).
 
-        Called by ``__init__`` and again by ``_setup_model``, so that values changed on ``load``
-        (``load(path, step_size=0.1)``, rl-zoo's ``-i`` with ``-params``) are checked and take effect.
+        Called once by ``_setup_model``, so that values given to the constructor and values changed
+        on ``load`` (``load(path, step_size=0.1)``, rl-zoo's ``-i`` with ``-params``) are both
+        checked. Subclasses extend it with their own hyperparameters.
         """
-        check_in("sigma_mode", self.sigma_mode, SIGMA_MODES)
-        check_in("baseline", self.baseline, BASELINES)
-        check_in("critic", self.critic, CRITIC_METHODS)
-        check_in("gradient", self.gradient, GRADIENTS)
-        if not (isinstance(self.gamma, (int, float)) and 0.0 < self.gamma <= 1.0):
-            raise ValueError(f"gamma must be in (0, 1], got {self.gamma}")
+        check_choice("sigma_mode", self.sigma_mode, SIGMA_MODES)
+        check_choice("baseline", self.baseline, BASELINES)
+        check_choice("critic", self.critic, CRITIC_METHODS)
+        check_choice("gradient", self.gradient, GRADIENTS)
+        check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
         check_int("n_episodes", self.n_episodes, 1)
         check_int("n_step_candidates", self.n_step_candidates, 1)
         check_int("line_search_episodes", self.line_search_episodes, 1)
         check_int("critic_max_centres", self.critic_max_centres, 1)
-        if not (0.0 <= self.min_ess_fraction <= 1.0):
-            raise ValueError(f"min_ess_fraction must be in [0, 1], got {self.min_ess_fraction}")
-        if not (0.0 < self.sigma_decay <= 1.0):
-            raise ValueError(f"sigma_decay must be in (0, 1], got {self.sigma_decay}")
-        if not (np.isfinite(self.sigma_min) and self.sigma_min > 0):
-            raise ValueError(f"sigma_min must be a positive fraction of the action half-range, got {self.sigma_min}")
-        if not (np.isfinite(self.sigma_lr) and self.sigma_lr >= 0):
-            raise ValueError(f"sigma_lr must be non-negative and finite, got {self.sigma_lr}")
+        check_real("min_ess_fraction", self.min_ess_fraction, 0.0, 1.0)
+        check_real("sigma_decay", self.sigma_decay, 0.0, 1.0, low_open=True)
+        check_positive("sigma_min", self.sigma_min, "a positive fraction of the action half-range")
+        check_real("sigma_lr", self.sigma_lr, 0.0, expected="non-negative and finite")
+        check_positive("critic_ridge", self.critic_ridge)
         if self.n_threads is not None:
             check_int("n_threads", self.n_threads, 1)
-        if not (np.isfinite(self.critic_ridge) and self.critic_ridge > 0):
-            raise ValueError(f"critic_ridge must be positive and finite, got {self.critic_ridge}")
-        self.sigma_schedule = as_schedule(self.sigma_init, "sigma_init")
-        if self.sigma_mode != "schedule" and not isinstance(self.sigma_init, (int, float)):
-            raise ValueError(f"sigma_init must be a float unless sigma_mode='schedule', got {self.sigma_init!r}")
-        if not (self.sigma_schedule(1.0) > 0):
-            raise ValueError(f"sigma_init must be positive, got {self.sigma_schedule(1.0)}")
-        if isinstance(self.step_size, str) and self.step_size in STEP_SIZE_MODES:
-            self.step_size_schedule = None
-        else:
+        for name in ("line_search_deterministic", "bootstrap_truncated"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+        if (self.sigma_schedule is None) == (self.sigma_mode == "schedule"):
+            raise ValueError(
+                "sigma_schedule is the σ schedule of sigma_mode='schedule' and is used only there: "
+                f"got sigma_mode={self.sigma_mode!r} with sigma_schedule={self.sigma_schedule!r}"
+            )
+        if not (isinstance(self.step_size, str) and self.step_size in STEP_SIZE_MODES):
             try:
-                self.step_size_schedule = as_schedule(self.step_size, "step_size")
+                as_schedule(self.step_size, "step_size")
             except ValueError as exc:
                 raise ValueError(
                     f"step_size must be one of {STEP_SIZE_MODES}, a float, a schedule or 'lin_X'; got {self.step_size!r}"
                 ) from exc
+
+    def _build_schedules(self) -> None:
+        """The step-size and σ schedules (None where the mode needs none); checks their values at the start."""
+        self.step_size_schedule: FloatSchedule | None = None
+        if not (isinstance(self.step_size, str) and self.step_size in STEP_SIZE_MODES):
+            self.step_size_schedule = as_schedule(self.step_size, "step_size")
             if not self.step_size_schedule(1.0) >= 0:
                 raise ValueError(f"step_size must be non-negative, got {self.step_size!r}")
+        self.sigma_schedule_fn: FloatSchedule | None = None
+        if self.sigma_schedule is not None:
+            self.sigma_schedule_fn = as_schedule(self.sigma_schedule, "sigma_schedule")
+            if not self.sigma_schedule_fn(1.0) > 0:
+                raise ValueError(f"sigma_schedule must start positive, got {self.sigma_schedule_fn(1.0)}")
 
     def _setup_model(self) -> None:
+        """Validate the hyperparameters, build the schedules, seed the generator and build the policy."""
         allowed = tuple(self.policy_aliases.values()) or (BaseKernelPolicy,)
         if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, allowed)):
             raise ValueError(
                 f"{type(self).__name__} needs a policy of type {[c.__name__ for c in allowed]}, got {self.policy_class!r}; "
                 "was this model saved by another algorithm?"
             )
-        self._check_hyperparameters()
+        self._validate_hyperparameters()
+        self._build_schedules()
         if self._rng is None:  # a fresh model (load restores the saved generator instead)
             self.set_random_seed(self.seed)
-        sigma0 = self.sigma_schedule(1.0) if self.sigma_mode == "schedule" else float(self.sigma_init)
-        self.policy = self.policy_class(
-            self.observation_space, self.action_space, sigma_init=sigma0, seed=self.seed,
-            **self._policy_options(), **self.policy_kwargs,
-        )
+        self.policy = self.policy_class(self.observation_space, self.action_space, seed=self.seed, **self._policy_constructor_kwargs())
+
+    def _policy_constructor_kwargs(self) -> dict[str, Any]:
+        """The policy's constructor arguments: ``policy_kwargs`` (subclasses may add defaults that
+        depend on how they learn, without changing the saved ``policy_kwargs``)."""
+        return dict(self.policy_kwargs)
 
     def set_random_seed(self, seed: int | None = None) -> None:
         """Seed SB3's generators, the env, and this algorithm's own numpy generator.
@@ -301,18 +346,21 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.policy.load_state_dict(params["policy"], strict=exact_match)
 
     # ================================================================= policy representation hooks
-    # Every controller implements the abstract hooks; the defaults below serve the Gaussian
-    # policies N(c + h(s), diag σ²), whose mean moves linearly along a direction.
-    def _policy_options(self) -> dict[str, Any]:
-        """Policy constructor arguments owned by the algorithm (e.g. a centre budget), passed besides ``policy_kwargs``."""
-        return {}
-
     def _prepare_policy(self, batch: EpisodeBatch) -> None:
-        """Resolve anything the representation takes from the first batch (e.g. a bandwidth)."""
+        """Resolve anything the representation takes from the first batch (a bandwidth, centres)."""
+        self.policy.initialize(batch.observations, self._rng)
+
+    def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
+        """The scalar state kernel κ(X, Y) of the baseline V (the policy's state kernel)."""
+        return self.policy.state_gram(observations, other)
 
     @abstractmethod
-    def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
-        """The scalar state kernel κ(X, Y) of the baseline V."""
+    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
+        """(N, N) Gram matrix of the critic's compatible kernel on the batch.
+
+        :param batch: the iteration's episodes
+        :param state_gram: κ(S, S) on the batch's states (for representations that reuse it)
+        """
 
     @abstractmethod
     def _gradient_direction(self, batch: EpisodeBatch, weights: np.ndarray) -> Any:
@@ -325,85 +373,38 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """
 
     @abstractmethod
-    def _direction_values(self, direction: Any, observations: np.ndarray) -> np.ndarray:
-        """(N, m) change of the policy mean per unit step along ``direction``."""
-
-    @abstractmethod
-    def _direction_norm(self, direction: Any) -> float:
-        """The norm of the direction in the representation's geometry (logged as ``train/grad_rkhs_norm``)."""
+    def _step_scale(self, direction: Any, batch: EpisodeBatch) -> float:
+        """Change of the policy over the batch's states per unit step along ``direction``, in step units."""
 
     @abstractmethod
     def _stepped_policy(self, direction: Any, step: float) -> BaseKernelPolicy:
-        """A policy moved by ``step`` along ``direction`` (not sparsified), for rollout line search."""
+        """A policy moved by ``step`` along ``direction`` (not sparsified), for the line searches."""
 
     @abstractmethod
     def _apply_step(self, direction: Any, step: float, batch: EpisodeBatch) -> None:
-        """Move ``self.policy`` by ``step`` along ``direction`` and re-sparsify it in place."""
+        """Move ``self.policy`` by ``step`` along ``direction`` (and re-sparsify it, where it is sparse)."""
 
-    def _log_representation(self) -> None:
-        """Record representation-specific ``train/*`` values."""
+    @abstractmethod
+    def _update_exploration(self, batch: EpisodeBatch, fit: CriticFit) -> None:
+        """Step 8: update the exploration scale after a step (``sigma_mode``) and log it."""
 
-    def _action_correlation(self) -> np.ndarray | None:
-        """The (m, m) matrix B of the compatible kernel's action factor (None: identity)."""
-        return None
-
-    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray | None = None) -> np.ndarray:
-        """The state factor of the compatible kernel (κ(S, S) in the RKHS; Φ Φᵀ for a parametric mean).
-
-        :param observations: the batch's states
-        :param state_gram: κ(S, S) when the caller has it already (it is not computed twice)
-        """
-        return self._state_gram(observations) if state_gram is None else state_gram
-
-    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray | None = None) -> np.ndarray:
-        """Gram matrix of the critic's compatible kernel on the batch (Gaussian policies).
-
-        Built from the standardised noise (a − mean)/σ, see :mod:`sb3_rkhs.common.critic`.
-
-        :param batch: the iteration's episodes
-        :param state_gram: κ(S, S) when the caller has it already
-        """
-        noise = self.policy.standardized_noise(batch.observations, batch.actions)
-        state_factor = self._compatible_state_gram(batch.observations, state_gram)
-        return compatible_gram(state_factor, noise, self._action_correlation())
-
-    def _gaussian_coefficients(self, batch: EpisodeBatch, weights: np.ndarray) -> np.ndarray:
-        """(N, m) coefficients of K(s_t, ·): weights_t Σ⁻¹(a_t − h(s_t)), or weights_t (a_t − h(s_t))/σ
-        (the critic's compatible features) for the natural gradient."""
-        obs, actions = batch.observations, batch.actions
-        if self.gradient == "natural":
-            return weights[:, None] * self.policy.standardized_noise(obs, actions)
-        return weights[:, None] * self.policy.score(obs, actions)
-
-    def _step_scale(self, direction: Any, batch: EpisodeBatch) -> float:
-        """Largest change of the mean over the batch's states per unit step, in action half-ranges."""
-        deltas = self._direction_values(direction, batch.observations)
-        return float(np.max(np.abs(deltas) / self.policy.action_half_range)) if deltas.size else 0.0
+    @abstractmethod
+    def _log_update(self, direction: Any) -> None:
+        """Record the representation's ``train/*`` values (norms of the direction and of the policy, ...)."""
 
     def _candidate_log_ratios(self, batch: EpisodeBatch, direction: Any, steps: np.ndarray) -> np.ndarray:
-        """(K, N) log π_k(a_t|s_t) − log π(a_t|s_t) for the policies moved by each step (Gaussian: the mean
-        moves linearly, so all candidates come from one evaluation of the direction)."""
-        policy = self.policy
-        means = policy.mean(batch.observations)
-        deltas = self._direction_values(direction, batch.observations)
-        current = policy.log_prob_from_mean(means, batch.actions)
-        candidates = policy.log_prob_from_mean(means[None] + steps[:, None, None] * deltas[None], batch.actions)
-        return candidates - current[None]
+        """(K, N) log π_k(a_t|s_t) − log π(a_t|s_t) for the policies moved by each step.
 
-    def _update_exploration(self, batch: EpisodeBatch, fit: CriticFit) -> None:
-        """Σ update of step 8: decay, schedule, or a gradient step on log σ (Gaussian policies)."""
-        policy = self.policy
-        half = policy.action_half_range
-        if self.sigma_mode == "decay":
-            sigma = policy.sigma * self.sigma_decay
-        elif self.sigma_mode == "schedule":
-            sigma = self.sigma_schedule(self._current_progress_remaining) * half
-        else:
-            noise = policy.standardized_noise(batch.observations, batch.actions)
-            sigma = np.exp(policy.log_sigma + self.sigma_lr * log_sigma_gradient(noise, fit.advantages))
-            sigma = np.minimum(sigma, 2.0 * half)
-        policy.sigma = np.maximum(sigma, self.sigma_min * half)
-        self.logger.record("train/sigma", float(np.mean(policy.sigma / half)))
+        This default evaluates every stepped policy on the batch; representations whose
+        log-probability is cheap to update along a direction override it.
+        """
+        return self._log_ratios_by_evaluation(batch, direction, steps)
+
+    def _log_ratios_by_evaluation(self, batch: EpisodeBatch, direction: Any, steps: np.ndarray) -> np.ndarray:
+        """(K, N) log-ratios computed by evaluating each stepped policy's ``log_prob`` on the batch."""
+        obs, actions = batch.observations, batch.actions
+        current = self.policy.log_prob(obs, actions)
+        return np.stack([self._stepped_policy(direction, float(step)).log_prob(obs, actions) for step in steps]) - current
 
     # ================================================================= rollouts
     def _collect_episodes(
@@ -431,11 +432,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
             rollout line search gives every candidate the same seed (common random numbers)
         :return: the episodes, or None if the callback asked to stop
         """
-        assert self.env is not None
+        assert self.env is not None and self._rng is not None
         env = self.env
         n_envs = env.num_envs
         quota = -(-n_episodes // n_envs)
-        env.seed(int(self._rng.integers(2**31 - 1)) if seed is None else seed)
+        env.seed(int(self._rng.integers(SEED_BOUND)) if seed is None else seed)
         self._last_obs = env.reset()
         self._last_episode_starts = np.ones(n_envs, dtype=bool)
         if not np.all(np.isfinite(self._last_obs)):
@@ -506,6 +507,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """
         callback.on_rollout_start()
         rng = self._rng
+        assert rng is not None
         batch = self._collect_episodes(callback, self.n_episodes, lambda obs: self.policy.sample(obs, rng))
         callback.on_rollout_end()
         return batch
@@ -513,37 +515,21 @@ class BaseKernelActorCritic(BaseAlgorithm):
     # ================================================================= one iteration
     def _values(self, observations: np.ndarray) -> np.ndarray:
         """The last fitted baseline V at ``observations`` (0 before the first fit)."""
-        if self._value_centres is None or self._value_centres.shape[0] == 0:
+        if self._value_centres is None or self._value_weights is None or self._value_centres.shape[0] == 0:
             return np.full(observations.shape[0], self._value_mean)
         return self._value_mean + self._state_gram(observations, self._value_centres) @ self._value_weights
 
-    def _select_step(self, batch: EpisodeBatch, direction: Any, steps: np.ndarray, callback: BaseCallback) -> float | None:
-        """Pick the step among ``steps`` (ascending), or return None if the callback stopped training."""
-        if self.step_size == "importance":
-            estimates, ess = importance_sampled_returns(batch, self._candidate_log_ratios(batch, direction, steps), self.gamma)
-            best = select_importance_step(estimates, ess, self.min_ess_fraction * batch.n_episodes)
-            self.logger.record("train/ess", float(ess[best]))
-            return float(steps[best])
-        scores = np.empty(steps.size)
-        seed = int(self._rng.integers(2**31 - 1))
-        for k, step in enumerate(steps):
-            candidate = self._stepped_policy(direction, float(step))
-            if self.line_search_deterministic:
-                act = candidate.deterministic_action
-            else:
-                act = lambda obs, policy=candidate: policy.sample(obs, self._rng)  # noqa: E731
-            episodes = self._collect_episodes(callback, self.line_search_episodes, act, learning=False, seed=seed)
-            if episodes is None:
-                return None
-            scores[k] = float(np.mean(episodes.episode_returns(self.gamma)))
-        return float(steps[int(np.argmax(scores))])
+    def _store_value_function(self, observations: np.ndarray, fit: CriticFit) -> None:
+        """Keep the fitted baseline for bootstrapping the next iteration's truncated episodes."""
+        self._value_mean = fit.value_mean
+        keep = np.flatnonzero(fit.weights) if self.baseline == "kernel" else np.zeros(0, dtype=int)
+        self._value_centres = observations[keep].copy()
+        self._value_weights = fit.weights[keep].copy()
 
-    def train(self, batch: EpisodeBatch, callback: BaseCallback) -> bool:
-        """One iteration of Algorithm 1 on a batch (steps 2–8).
+    def estimate_gradient(self, batch: EpisodeBatch) -> GradientEstimate:
+        """Steps 2–5 of Algorithm 1 on a batch: returns, baseline, compatible critic and the direction.
 
-        :param batch: the episodes of this iteration
-        :param callback: the learn() callback (rollout line search steps the env)
-        :return: False if the callback stopped training during the line search
+        :param batch: the iteration's episodes
         """
         self._prepare_policy(batch)
         obs = batch.observations
@@ -563,38 +549,70 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self._store_value_function(obs, fit)
         weights = fit.weights if self.gradient == "natural" else fit.advantages / batch.n_steps
         direction = self._gradient_direction(batch, weights)
-        grad_norm = self._direction_norm(direction)
-        scale = self._step_scale(direction, batch)
-        step = 0.0
-        if scale > 0 and np.isfinite(scale):
-            if self.step_size_schedule is not None:
-                selected = self.step_size_schedule(self._current_progress_remaining) / scale
+        return GradientEstimate(fit, direction, self._step_scale(direction, batch))
+
+    def select_step(self, batch: EpisodeBatch, estimate: GradientEstimate, callback: BaseCallback) -> float | None:
+        """Step 6 of Algorithm 1: the step along the direction (in direction units, ``η / scale``).
+
+        A fixed step reads its schedule, the importance line search scores the grid on the batch,
+        and the rollout line search runs fresh episodes per candidate (real env steps, counted).
+
+        :param batch: the iteration's episodes
+        :param estimate: the batch's gradient estimate
+        :param callback: the learn() callback (the rollout line search steps the env)
+        :return: the step, or None if the callback stopped training during the line search
+        """
+        if not estimate.usable:
+            return 0.0
+        if self.step_size_schedule is not None:
+            return float(self.step_size_schedule(self._current_progress_remaining) / estimate.scale)
+        steps = step_size_grid(self.n_step_candidates) / estimate.scale
+        if self.step_size == "importance":
+            log_ratios = self._candidate_log_ratios(batch, estimate.direction, steps)
+            estimates, ess = importance_sampled_returns(batch, log_ratios, self.gamma)
+            best = select_importance_step(estimates, ess, self.min_ess_fraction * batch.n_episodes)
+            self.logger.record("train/ess", float(ess[best]))
+            return float(steps[best])
+        return self._rollout_line_search(estimate.direction, steps, callback)
+
+    def _rollout_line_search(self, direction: Any, steps: np.ndarray, callback: BaseCallback) -> float | None:
+        """The step among ``steps`` whose policy scores best on fresh episodes (common random numbers)."""
+        assert self._rng is not None
+        scores = np.empty(steps.size)
+        seed = int(self._rng.integers(SEED_BOUND))
+        for k, step in enumerate(steps):
+            candidate = self._stepped_policy(direction, float(step))
+            if self.line_search_deterministic:
+                act = candidate.deterministic_action
             else:
-                selected = self._select_step(batch, direction, step_size_grid(self.n_step_candidates) / scale, callback)
-                if selected is None:
-                    return False
-            step = float(selected)
-            self._apply_step(direction, step, batch)
-        self._update_exploration(batch, fit)
+                act = lambda obs, policy=candidate: policy.sample(obs, self._rng)  # noqa: E731
+            episodes = self._collect_episodes(callback, self.line_search_episodes, act, learning=False, seed=seed)
+            if episodes is None:
+                return None
+            scores[k] = float(np.mean(episodes.episode_returns(self.gamma)))
+        return float(steps[int(np.argmax(scores))])
+
+    def train(self, batch: EpisodeBatch, estimate: GradientEstimate, step: float) -> None:
+        """Steps 7–8 of Algorithm 1, a pure update: move the policy, update its exploration, log.
+
+        :param batch: the iteration's episodes
+        :param estimate: the batch's gradient estimate
+        :param step: the step chosen by :meth:`select_step`
+        """
+        if estimate.usable:
+            self._apply_step(estimate.direction, step, batch)
+        self._update_exploration(batch, estimate.fit)
         self._n_iterations += 1
 
+        fit = estimate.fit
         self.logger.record("train/n_centres", self.policy.n_centres)
-        self.logger.record("train/step_size", step * scale)
-        self.logger.record("train/grad_rkhs_norm", grad_norm)
+        self.logger.record("train/step_size", step * estimate.scale if estimate.usable else 0.0)
         self.logger.record("train/critic_r2", fit.r2)
         self.logger.record("train/critic_atoms", fit.n_atoms)
         self.logger.record("train/batch_return", float(np.mean(batch.episode_returns(1.0))))
         self.logger.record("train/line_search_timesteps", self._line_search_timesteps)
         self.logger.record("train/n_updates", self._n_iterations, exclude="tensorboard")
-        self._log_representation()
-        return True
-
-    def _store_value_function(self, observations: np.ndarray, fit: CriticFit) -> None:
-        """Keep the fitted baseline for bootstrapping the next iteration's truncated episodes."""
-        self._value_mean = fit.value_mean
-        keep = np.flatnonzero(fit.weights) if self.baseline == "kernel" else np.zeros(0, dtype=int)
-        self._value_centres = observations[keep].copy()
-        self._value_weights = fit.weights[keep].copy()
+        self._log_update(estimate.direction)
 
     # ================================================================= learn
     def learn(
@@ -639,10 +657,13 @@ class BaseKernelActorCritic(BaseAlgorithm):
                 break
             iteration += 1
             self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
-            continue_training = self.train(batch, callback)
+            estimate = self.estimate_gradient(batch)
+            step = self.select_step(batch, estimate, callback)
+            if step is not None:
+                self.train(batch, estimate, step)
             if log_interval is not None and log_interval > 0 and iteration % log_interval == 0:
                 self.dump_logs(iteration)
-            if not continue_training:
+            if step is None:
                 break
         callback.on_training_end()
         return self
@@ -664,15 +685,3 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.logger.record("time/time_elapsed", int(time_elapsed), exclude="tensorboard")
         self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
         self.logger.dump(step=self.num_timesteps)
-
-
-def check_in(name: str, value: Any, allowed: tuple[str, ...]) -> None:
-    """Raise a ValueError unless ``value`` is one of ``allowed``."""
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
-
-
-def check_int(name: str, value: Any, minimum: int) -> None:
-    """Raise a ValueError unless ``value`` is an integer ≥ ``minimum``."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")

@@ -18,11 +18,15 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
+from sb3_rkhs.common.constants import SCALE_EPS
 from sb3_rkhs.matching_pursuit import matching_pursuit
 
 logger = logging.getLogger(__name__)
 
 BASELINES = ("kernel", "constant", "none")
+
+#: Cholesky attempts of the critic's ridge solve, the jitter ×10 after each failure
+JITTER_RETRIES = 8
 CRITIC_METHODS = ("ridge", "kmp")
 
 
@@ -61,7 +65,7 @@ def _ridge_solve(gram: np.ndarray, targets: np.ndarray, ridge: float) -> np.ndar
     """Solve (gram + ridge·I) β = targets by Cholesky, raising the jitter if the matrix is not PD."""
     jitter = ridge
     scale = max(float(np.mean(np.diag(gram))), 1.0)
-    for _ in range(8):
+    for _ in range(JITTER_RETRIES):
         try:
             factor = cho_factor(gram + jitter * np.eye(gram.shape[0]), lower=True, check_finite=False)
             return cho_solve(factor, targets, check_finite=False)
@@ -97,7 +101,7 @@ def fit_critic(
     targets = np.asarray(targets, dtype=float)
     mean = float(targets.mean()) if baseline != "none" else 0.0
     scale = float(targets.std())
-    scale = scale if scale > 1e-12 else 1.0
+    scale = scale if scale > SCALE_EPS else 1.0
     y = (targets - mean) / scale
     gram = compat_gram + state_gram if baseline == "kernel" else compat_gram
     n = targets.shape[0]

@@ -9,14 +9,17 @@ Choice (documented): the Gaussian mean is offset by the centre c of the action b
 in the middle of the box on any Box action space; on symmetric boxes c = 0 and h is the mean itself.
 """
 
+import copy
 from abc import ABC, abstractmethod
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import torch as th
 from gymnasium import spaces
 
 LOG_2PI = float(np.log(2.0 * np.pi))
+
+SelfPolicy = TypeVar("SelfPolicy", bound="BaseKernelPolicy")
 
 
 def check_box_spaces(observation_space: spaces.Space, action_space: spaces.Space) -> None:
@@ -49,6 +52,9 @@ class BaseKernelPolicy(ABC):
     :param seed: seed of the generator used by ``predict(deterministic=False)``
     """
 
+    #: log of the exploration scale (σ per action dimension for a Gaussian, RKHS1's temperature)
+    log_sigma: np.ndarray
+
     def __init__(self, observation_space: spaces.Box, action_space: spaces.Box, seed: int | None = None) -> None:
         check_box_spaces(observation_space, action_space)
         self.observation_space = observation_space
@@ -73,10 +79,34 @@ class BaseKernelPolicy(ABC):
     def deterministic_action(self, observations: np.ndarray) -> np.ndarray:
         """The action taken with ``deterministic=True`` (for example the mean), as (N, m)."""
 
+    @abstractmethod
+    def state_gram(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
+        """The scalar state kernel's Gram matrix κ(X, Y) (the kernel of the loop's baseline V)."""
+
+    def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:
+        """Resolve what the representation takes from the first batch of states (no-op once known).
+
+        :param observations: (N, d) states of the first batch
+        :param rng: the algorithm's generator, for representations that draw from the batch
+        """
+
     @property
     def n_centres(self) -> int:
         """Number of kernel centres of the representation."""
         return 0
+
+    def _copy_with(self: SelfPolicy, **attributes: Any) -> SelfPolicy:
+        """A shallow copy of this policy with ``attributes`` replaced and its own exploration array.
+
+        The kernels and other arrays are shared by value (none of them is changed in place), so a
+        copy is cheap: the line searches build one per candidate step.
+
+        :param attributes: attribute names and their new values
+        """
+        clone = copy.copy(self)
+        clone.log_sigma = self.log_sigma.copy()
+        clone.__dict__.update(attributes)
+        return clone
 
     # ----------------------------------------------------------------- SB3 interface
     def check_observation(self, observation: Any) -> tuple[np.ndarray, bool]:

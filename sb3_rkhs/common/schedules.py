@@ -9,6 +9,8 @@ from collections.abc import Callable
 import numpy as np
 from stable_baselines3.common.utils import FloatSchedule, LinearSchedule
 
+from sb3_rkhs.common.constants import SCALE_EPS
+
 SIGMA_MODES = ("decay", "schedule", "gradient")
 
 
@@ -45,6 +47,6 @@ def log_sigma_gradient(whitened_noise: np.ndarray, advantages: np.ndarray) -> np
     :param advantages: (N,) advantage estimates
     """
     scale = float(np.std(advantages))
-    if scale <= 1e-12:
+    if scale <= SCALE_EPS:
         return np.zeros(whitened_noise.shape[1])
     return np.mean((advantages / scale)[:, None] * (whitened_noise**2 - 1.0), axis=0)

@@ -15,7 +15,7 @@ env-step budget and records its learning curve as a tidy CSV
 
 from sb3_rkhs.experiments.configs import ENVS, RunConfig, build_model, parse_python_kwargs, resolve_config
 from sb3_rkhs.experiments.curves import Curve, CurveCallback, evaluate
-from sb3_rkhs.experiments.grid import Job, budget_grid, paper_grid
+from sb3_rkhs.experiments.grid import Job, budget_grid, env_grid
 from sb3_rkhs.experiments.report import write_report
 from sb3_rkhs.experiments.runner import RunResult, SweepSummary, execute, run_sweep
 
@@ -30,8 +30,8 @@ __all__ = [
     "budget_grid",
     "build_model",
     "evaluate",
+    "env_grid",
     "execute",
-    "paper_grid",
     "parse_python_kwargs",
     "resolve_config",
     "run_sweep",

@@ -4,12 +4,17 @@
     python -m sb3_rkhs.experiments paper --envs toy --seeds 2 --algos rkhs_ac,ppo,sac --timesteps 2000
     python -m sb3_rkhs.experiments paper --envs pendulum --seeds 5 --engine ray --address auto
     python -m sb3_rkhs.experiments budget --budgets 2,5,10,20 --seeds 10
+    python -m sb3_rkhs.experiments suite --envs Pendulum-v1,Swimmer-v5 --algos rkhs_ac:defaults,rkhs_ac,ppo:defaults --seeds 3
     python -m sb3_rkhs.experiments report --results results
 
-``paper`` runs algorithms × envs × seeds 0..N-1 (Figures 1-4), ``budget`` the controllers on Toy
-with each centre budget (Figure 5), and ``report`` writes ``<results>/report.md`` and the PNGs under
-``<results>/figures/`` from whatever has finished. Rerunning a sweep skips its finished runs and
-retries the failed ones. Each algorithm's config and its origin are printed before the runs start.
+``paper`` runs algorithms × envs × seeds 0..N-1 with the paper's settings (Figures 1-4), ``budget``
+the controllers on Toy with each centre budget (Figure 5), ``suite`` any registered Gymnasium ids
+with the tuned zoo entries, and ``report`` writes ``<results>/report.md`` and the PNGs under
+``<results>/figures/`` from whatever has finished. An algorithm is given as ``algo`` or
+``algo:set``, with ``set`` one of ``zoo`` (the tuned ``zoo_configs`` entries), ``paper`` (the
+paper's Algorithm 1 settings) or ``defaults`` (the constructor's defaults); each command has its
+own default set. Rerunning a sweep skips its finished runs and retries the failed ones. Each run's
+config and its origin are printed before the runs start.
 """
 
 import argparse
@@ -19,13 +24,28 @@ from pathlib import Path
 from sb3_rkhs.experiments.configs import (
     ALL_ALGOS,
     CENTRE_PARAMETER,
+    CONFIG_SETS,
     CONTROLLERS,
     ENVS,
     default_config_dir,
     resolve_algos,
     resolve_env,
 )
-from sb3_rkhs.experiments.grid import Job, budget_grid, paper_grid
+from sb3_rkhs.experiments.grid import EVAL_SEEDINGS, Job, budget_grid, env_grid
+
+#: the continuous-control suite that ``suite`` runs by default: standard Gymnasium and MuJoCo tasks and the paper's own
+SUITE: tuple[str, ...] = (
+    "Pendulum-v1",
+    "rkhs/PendulumSwingup-v0",
+    "InvertedDoublePendulum-v5",
+    "Swimmer-v5",
+    "Reacher-v5",
+    "MountainCarContinuous-v0",
+    "rkhs/Toy-v0",
+)
+
+#: each command's default config set (an algorithm given without ``:set`` takes it)
+DEFAULT_SETS: dict[str, str] = {"paper": "paper", "budget": "paper", "suite": "zoo"}
 from sb3_rkhs.experiments.report import write_report
 from sb3_rkhs.experiments.runner import ENGINES, run_sweep
 
@@ -44,15 +64,16 @@ def _integers(text: str) -> list[int]:
         raise argparse.ArgumentTypeError(f"expected comma-separated integers, got {text!r}") from exc
 
 
-def _add_sweep_options(parser: argparse.ArgumentParser, default_algos: tuple[str, ...]) -> None:
-    parser.add_argument("--seeds", type=int, default=10, help="number of seeds: runs use seeds 0..N-1 (default 10)")
+def _add_sweep_options(parser: argparse.ArgumentParser, default_algos: tuple[str, ...], default_set: str, seeds: int = 10) -> None:
+    parser.add_argument("--seeds", type=int, default=seeds, help=f"number of seeds: runs use seeds 0..N-1 (default {seeds})")
     parser.add_argument(
         "--algos", type=_names, default=list(default_algos),
-        help=f"comma-separated algorithm keys (default {','.join(default_algos)})",
+        help=f"comma-separated algorithms, each ALGO or ALGO:SET with SET in {', '.join(CONFIG_SETS)} "
+        f"(default set {default_set}; default {','.join(default_algos)})",
     )
     parser.add_argument(
         "--timesteps", type=int, default=None,
-        help="env-step budget of every run (default: each env's n_timesteps in zoo_configs/rkhs_ac.yml)",
+        help=f"env-step budget of every run (default: each env's n_timesteps in the rkhs_ac entry of the {default_set} set)",
     )
     parser.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
     parser.add_argument("--engine", choices=ENGINES, default="process", help="process pool or Ray tasks")
@@ -60,6 +81,10 @@ def _add_sweep_options(parser: argparse.ArgumentParser, default_algos: tuple[str
     parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: one per core)")
     parser.add_argument("--eval-every", type=int, default=None, help="env steps between evaluations (default budget/50)")
     parser.add_argument("--eval-episodes", type=int, default=10, help="evaluation episodes per point (default 10)")
+    parser.add_argument(
+        "--eval-seeding", choices=EVAL_SEEDINGS, default="shared",
+        help="shared: every run is evaluated on the same episodes; per_seed: seed k's run on its own (default shared)",
+    )
     parser.add_argument("--configs", type=Path, default=None, help="zoo config folder (default the repository's zoo_configs)")
 
 
@@ -74,11 +99,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--envs", type=_names, default=list(ENVS),
         help=f"comma-separated envs: {', '.join(ENVS)} or their rkhs/* ids (default all four)",
     )
-    _add_sweep_options(paper, ALL_ALGOS)
+    _add_sweep_options(paper, ALL_ALGOS, DEFAULT_SETS["paper"])
     budget = commands.add_parser("budget", help="the controllers with each centre budget on Toy (Figure 5)")
     budget.add_argument("--budgets", type=_integers, default=[2, 5, 10, 20], help="comma-separated centre budgets")
     budget.add_argument("--env", default="toy", help="the env (default toy, as in the paper)")
-    _add_sweep_options(budget, CONTROLLERS)
+    _add_sweep_options(budget, CONTROLLERS, DEFAULT_SETS["budget"])
+    suite = commands.add_parser("suite", help="any registered Gymnasium ids: the defaults and zoo entries against PPO and SAC")
+    suite.add_argument(
+        "--envs", type=_names, default=list(SUITE), help=f"comma-separated Gymnasium ids (default {','.join(SUITE)})"
+    )
+    _add_sweep_options(suite, ("rkhs_ac:defaults", "rkhs_ac", "ppo:defaults", "ppo"), DEFAULT_SETS["suite"], seeds=3)
     report = commands.add_parser("report", help="figures and the markdown table from a results folder")
     report.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
     return parser
@@ -87,10 +117,10 @@ def build_parser() -> argparse.ArgumentParser:
 def _describe(jobs: list[Job]) -> None:
     seen = {}
     for job in jobs:
-        seen.setdefault((job.algo, job.env_id, job.budget), job)
-    for (algo, env_id, budget), job in seen.items():
-        centres = "" if budget is None else f", {CENTRE_PARAMETER[algo]}={budget}"
-        print(f"  {algo} on {env_id}{centres}: {job.timesteps:,} env steps, eval every {job.eval_every:,}; config {job.source}")
+        seen.setdefault((job.label, job.env_id, job.budget), job)
+    for (label, env_id, budget), job in seen.items():
+        centres = "" if budget is None else f", {CENTRE_PARAMETER[job.algo]}={budget}"
+        print(f"  {label} on {env_id}{centres}: {job.timesteps:,} env steps, eval every {job.eval_every:,}; config {job.source}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -105,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "report":
             print(write_report(args.results))
             return 0
-        algos, skipped = resolve_algos(args.algos)
+        algos, skipped = resolve_algos(args.algos, DEFAULT_SETS[args.command])
         for message in skipped:
             print(message)
         if not algos:
@@ -113,15 +143,18 @@ def main(argv: list[str] | None = None) -> int:
         config_dir = args.configs if args.configs is not None else default_config_dir()
         if not config_dir.is_dir():
             raise ValueError(f"config folder {config_dir} does not exist; pass --configs")
-        common = dict(timesteps=args.timesteps, eval_every=args.eval_every, eval_episodes=args.eval_episodes)
-        if args.command == "paper":
-            envs = list(dict.fromkeys(resolve_env(name) for name in args.envs))
-            jobs = paper_grid(envs, algos, args.seeds, config_dir, **common)
-        else:
+        common = dict(
+            timesteps=args.timesteps, eval_every=args.eval_every, eval_episodes=args.eval_episodes, eval_seeding=args.eval_seeding
+        )
+        if args.command == "budget":
             jobs = budget_grid(args.budgets, algos, args.seeds, config_dir, resolve_env(args.env), **common)
+        else:
+            envs = list(dict.fromkeys(resolve_env(name) for name in args.envs))
+            jobs = env_grid(envs, algos, args.seeds, config_dir, **common)
     except ValueError as exc:
         parser.error(str(exc))
-    print(f"{len(jobs)} runs: {', '.join(algos)} × seeds 0..{args.seeds - 1}")
+    labels = dict.fromkeys(job.label for job in jobs)
+    print(f"{len(jobs)} runs: {', '.join(labels)} × seeds 0..{args.seeds - 1}")
     _describe(jobs)
     try:
         summary = run_sweep(jobs, args.results, args.engine, args.workers, args.address)

@@ -1,22 +1,27 @@
-"""Names, zoo config entries and model construction for the sweep runner.
+"""Names, config entries and model construction for the sweep runner.
 
-A run trains one rl-zoo config entry with a fixed seed and env-step budget. The entry is read as
-rl_zoo3 reads it (``yaml.safe_load``; ``n_timesteps``, ``n_envs``, ``normalize``, ``env_kwargs``,
+A run trains one config entry with a fixed seed and env-step budget. The entry is read as rl_zoo3
+reads it (``yaml.safe_load``; ``n_timesteps``, ``n_envs``, ``normalize``, ``env_kwargs``,
 ``env_wrapper``, ``callback`` and the schedule strings handled by rl_zoo3's own helpers), except
 that the Python-expression strings (``policy_kwargs``, a ``normalize`` dict, ...) are parsed by
 :func:`parse_python_kwargs`, which accepts only a ``dict(...)`` call or a dict display of literal
 values (plus ``nn.<Name>`` torch modules), instead of the zoo's bare ``eval``.
 
-Where each algorithm's entry comes from (:func:`resolve_config`):
+Each algorithm runs with one of three config sets (:data:`CONFIG_SETS`), chosen per algorithm on
+the command line as ``algo:set``:
 
-- ``zoo_configs/<algo>.yml`` when it has an entry for the env;
-- the package's comparators without one: the ``rkhs_ac`` entry with the comparator's policy and
-  centre-budget name (the paper's fairness: the same kernel, budget, episodes and line search);
-- PPO and SAC without one: rl_zoo3's tuned entry for the most similar task
-  (:data:`ZOO_SIMILAR_TASK`), else SB3's defaults.
+- ``zoo``: the tuned entries of ``zoo_configs/<algo>.yml``;
+- ``paper``: the paper's Algorithm 1 settings, ``zoo_configs/paper/<algo>.yml``;
+- ``defaults``: the constructor's defaults (only the policy, the env and the seed).
 
-Every algorithm gets the same env-step budget on an env: ``--timesteps`` or the ``rkhs_ac`` entry's
-``n_timesteps``.
+Where a set's file has no entry for the env (:func:`resolve_config`): the package's comparators
+take the ``rkhs_ac`` entry of the same set with the comparator's policy and centre budget (the
+paper's fairness: the same kernel, budget, episodes and line search); PPO and SAC take rl_zoo3's
+tuned entry for the env or for the most similar task (:data:`ZOO_SIMILAR_TASK`), else SB3's
+defaults.
+
+Every algorithm gets the same env-step budget on an env: ``--timesteps`` or the ``rkhs_ac``
+entry's ``n_timesteps`` in the set's folder (the ``zoo`` folder for the ``defaults`` set).
 """
 
 import ast
@@ -47,19 +52,32 @@ BASELINES: tuple[str, ...] = ("ppo", "sac")
 #: every algorithm key the runner knows
 ALL_ALGOS: tuple[str, ...] = CONTROLLERS + BASELINES
 
-#: constructor argument holding each controller's centre budget (Figure 5 sweeps it)
+#: where each controller's centre budget lives (Figure 5 sweeps it): the RKHS methods' KMP budget
+#: ``max_centres`` is a constructor argument, the parametric controllers' number of centres
+#: ``n_centres`` a policy option (in ``policy_kwargs``)
 CENTRE_PARAMETER: dict[str, str] = {
     "rkhs_ac": "max_centres",
     "rkhs1": "max_centres",
-    "para": "n_centres",
-    "nat": "n_centres",
-    "parac": "n_centres",
+    "para": "policy_kwargs.n_centres",
+    "nat": "policy_kwargs.n_centres",
+    "parac": "policy_kwargs.n_centres",
 }
 
-#: env -> rl_zoo3 hyperparameter entry of the most similar task, used for PPO and SAC
+#: the config sets (see the module docstring)
+CONFIG_SETS: tuple[str, ...] = ("zoo", "paper", "defaults")
+
+#: the subfolder of the config folder that holds each set's YAML files (None: no files)
+CONFIG_SET_FOLDERS: dict[str, str | None] = {"zoo": ".", "paper": "paper", "defaults": None}
+
+#: env -> rl_zoo3 hyperparameter entry of the most similar task, used for PPO and SAC when rl_zoo3
+#: has no entry for the env itself (the MuJoCo v5 tasks' entries are for older versions of the same task)
 ZOO_SIMILAR_TASK: dict[str, str] = {
     "rkhs/MountainCar-v0": "MountainCarContinuous-v0",
     "rkhs/PendulumSwingup-v0": "Pendulum-v1",
+    "InvertedDoublePendulum-v5": "InvertedDoublePendulum-v2",
+    "InvertedPendulum-v5": "InvertedPendulum-v2",
+    "Reacher-v5": "Reacher-v2",
+    "Swimmer-v5": "Swimmer-v4",
 }
 
 #: the reference algorithm whose config entry sets each env's env-step budget
@@ -87,16 +105,16 @@ def display_path(path: Path) -> str:
 
 
 def resolve_env(name: str) -> str:
-    """Gymnasium id of a short name (``toy``) or of a full id (``rkhs/Toy-v0``).
+    """Gymnasium id of a short name (``toy``) or of any registered id (``rkhs/Toy-v0``, ``Pendulum-v1``).
 
     :param name: the name given on the command line
     """
     if name in ENVS:
         return ENVS[name]
-    if name in ENVS.values():
+    if name in gym.registry:
         return name
     valid = ", ".join(f"{short} ({env_id})" for short, env_id in ENVS.items())
-    raise ValueError(f"unknown env {name!r}; valid: {valid}")
+    raise ValueError(f"unknown env {name!r}: neither a short name ({valid}) nor a registered Gymnasium id")
 
 
 def short_name(env_id: str) -> str:
@@ -130,19 +148,44 @@ def algorithm_class(algo: str) -> type[BaseAlgorithm]:
     return available[algo]
 
 
-def resolve_algos(names: list[str]) -> tuple[list[str], list[str]]:
-    """Check algorithm names; split off the paper's controllers that ``sb3_rkhs.ALGOS`` lacks.
+def parse_algo_spec(text: str, default_set: str) -> tuple[str, str]:
+    """``(algo, config set)`` of a command-line spec ``algo`` or ``algo:set``.
 
-    :param names: algorithm keys (repeats are dropped)
-    :return: the available keys, and one message per skipped key
+    :param text: the spec, e.g. ``rkhs_ac`` or ``ppo:defaults``
+    :param default_set: the set of a spec without one
     """
-    names = list(dict.fromkeys(names))
+    algo, _, config_set = text.partition(":")
+    config_set = config_set or default_set
+    if config_set not in CONFIG_SETS:
+        raise ValueError(f"unknown config set {config_set!r} in {text!r}; valid: {', '.join(CONFIG_SETS)}")
+    return algo, config_set
+
+
+def run_label(algo: str, config_set: str) -> str:
+    """The name of an (algorithm, config set) in result paths and tables: ``algo`` for the zoo set,
+    else ``algo-set`` (``rkhs_ac-defaults``, ``para-paper``).
+
+    :param algo: algorithm key
+    :param config_set: one of :data:`CONFIG_SETS`
+    """
+    return algo if config_set == "zoo" else f"{algo}-{config_set}"
+
+
+def resolve_algos(specs: list[str], default_set: str = "zoo") -> tuple[list[tuple[str, str]], list[str]]:
+    """Check algorithm specs (``algo`` or ``algo:set``); split off the paper's controllers that
+    ``sb3_rkhs.ALGOS`` lacks.
+
+    :param specs: algorithm specs (repeats are dropped)
+    :param default_set: the config set of a spec without one
+    :return: the available (algo, set) pairs, and one message per skipped spec
+    """
+    pairs = list(dict.fromkeys(parse_algo_spec(spec, default_set) for spec in specs))
     available = algorithm_classes()
-    unknown = [name for name in names if name not in ALL_ALGOS and name not in available]
+    unknown = [algo for algo, _ in pairs if algo not in ALL_ALGOS and algo not in available]
     if unknown:
         raise ValueError(f"unknown algorithm(s) {unknown}; valid: {', '.join(dict.fromkeys([*ALL_ALGOS, *available]))}")
-    keep = [name for name in names if name in available]
-    skipped = [f"skipping {name}: not in sb3_rkhs.ALGOS yet" for name in names if name not in available]
+    keep = [pair for pair in pairs if pair[0] in available]
+    skipped = [f"skipping {algo}: not in sb3_rkhs.ALGOS yet" for algo, _ in pairs if algo not in available]
     return keep, skipped
 
 
@@ -220,7 +263,7 @@ class RunConfig:
 
     :param algo: algorithm key
     :param env_id: Gymnasium id
-    :param hyperparams: the zoo entry (``n_timesteps`` set to the budget), as plain YAML values
+    :param hyperparams: the config entry (``n_timesteps`` set to the budget), as plain YAML values
     :param source: a human-readable origin of ``hyperparams``
     """
 
@@ -230,17 +273,50 @@ class RunConfig:
     source: str
 
 
-def env_budget(env_id: str, config_dir: Path) -> int:
-    """The env-step budget of an env: the ``n_timesteps`` of its ``rkhs_ac`` entry.
+def set_folder(config_dir: Path, config_set: str) -> Path | None:
+    """The folder of a config set's YAML files (None for the ``defaults`` set, which has none).
+
+    :param config_dir: the config folder (``zoo_configs``)
+    :param config_set: one of :data:`CONFIG_SETS`
+    """
+    folder = CONFIG_SET_FOLDERS[config_set]
+    return None if folder is None else Path(config_dir) / folder
+
+
+def env_budget(env_id: str, config_dir: Path, config_set: str = "zoo") -> int:
+    """The env-step budget of an env: the ``n_timesteps`` of its ``rkhs_ac`` entry in the set's
+    folder (the ``zoo`` folder for the ``defaults`` set).
 
     :param env_id: Gymnasium id
-    :param config_dir: the zoo config folder
+    :param config_dir: the config folder
+    :param config_set: one of :data:`CONFIG_SETS`
     """
-    path = config_dir / f"{BUDGET_ALGO}.yml"
+    folder = set_folder(config_dir, config_set) or set_folder(config_dir, "zoo")
+    assert folder is not None
+    path = folder / f"{BUDGET_ALGO}.yml"
     entries = load_entries(path)
     if env_id not in entries:
         raise ValueError(f"{path} has no entry for {env_id} to take the env-step budget from; pass --timesteps")
     return int(float(entries[env_id]["n_timesteps"]))
+
+
+def with_centre_budget(algo: str, hyperparams: dict[str, Any], budget: int) -> dict[str, Any]:
+    """``hyperparams`` with the controller's centre budget set to ``budget`` where it lives
+    (:data:`CENTRE_PARAMETER`): a constructor argument, or a key of ``policy_kwargs``.
+
+    :param algo: a controller key
+    :param hyperparams: a config entry (not changed)
+    :param budget: the centre budget
+    """
+    hyperparams = copy.deepcopy(hyperparams)
+    key = CENTRE_PARAMETER[algo]
+    if key.startswith("policy_kwargs."):
+        policy_kwargs = _as_kwargs(hyperparams.get("policy_kwargs") or {})
+        policy_kwargs[key.split(".", 1)[1]] = int(budget)
+        hyperparams["policy_kwargs"] = policy_kwargs
+    else:
+        hyperparams[key] = int(budget)
+    return hyperparams
 
 
 def resolve_config(
@@ -249,34 +325,28 @@ def resolve_config(
     config_dir: Path,
     timesteps: int | None = None,
     overrides: dict[str, Any] | None = None,
+    config_set: str = "zoo",
 ) -> RunConfig:
-    """The config entry of ``algo`` on ``env_id`` (see the module docstring for the order of sources).
+    """The config entry of ``algo`` on ``env_id`` in a config set (see the module docstring for the
+    order of sources).
 
     :param algo: algorithm key
     :param env_id: Gymnasium id
-    :param config_dir: the zoo config folder (``zoo_configs``)
-    :param timesteps: env-step budget (None: the env's budget from the ``rkhs_ac`` entry)
-    :param overrides: hyperparameters replacing the entry's (e.g. the centre budget)
+    :param config_dir: the config folder (``zoo_configs``)
+    :param timesteps: env-step budget (None: the env's budget, :func:`env_budget`)
+    :param overrides: hyperparameters replacing the entry's
+    :param config_set: one of :data:`CONFIG_SETS`
     """
-    budget = int(timesteps) if timesteps is not None else env_budget(env_id, config_dir)
-    own_path = config_dir / f"{algo}.yml"
-    own = load_entries(own_path)
-    if env_id in own:
-        hyperparams, source = copy.deepcopy(own[env_id]), f"{display_path(own_path)}[{env_id}]"
-    elif algo in CONTROLLERS:
-        reference_path = config_dir / f"{BUDGET_ALGO}.yml"
-        reference = load_entries(reference_path)
-        if env_id not in reference:
-            raise ValueError(f"no config for {algo} on {env_id}: neither {own_path} nor {reference_path} has an entry")
-        hyperparams = copy.deepcopy(reference[env_id])
+    if config_set not in CONFIG_SETS:
+        raise ValueError(f"unknown config set {config_set!r}; valid: {', '.join(CONFIG_SETS)}")
+    budget = int(timesteps) if timesteps is not None else env_budget(env_id, config_dir, config_set)
+    folder = set_folder(config_dir, config_set)
+    if folder is None:
         cls = algorithm_class(algo)
-        hyperparams["policy"] = next(iter(cls.policy_aliases))
-        centre_key = CENTRE_PARAMETER[algo]
-        if "max_centres" in hyperparams and centre_key != "max_centres":
-            hyperparams[centre_key] = hyperparams.pop("max_centres")
-        source = f"{display_path(reference_path)}[{env_id}] with policy {hyperparams['policy']} (no {own_path.name} entry)"
+        hyperparams = {"policy": next(iter(cls.policy_aliases)) if algo in CONTROLLERS else "MlpPolicy"}
+        source = f"{cls.__name__}'s constructor defaults"
     else:
-        hyperparams, source = _zoo_baseline_entry(algo, env_id)
+        hyperparams, source = _set_entry(algo, env_id, folder, config_set)
     hyperparams["n_timesteps"] = budget
     if overrides:
         hyperparams.update(overrides)
@@ -284,13 +354,35 @@ def resolve_config(
     return RunConfig(algo, env_id, hyperparams, source)
 
 
+def _set_entry(algo: str, env_id: str, folder: Path, config_set: str) -> tuple[dict[str, Any], str]:
+    """An algorithm's entry for an env from a set's folder, with the fallbacks of the module docstring."""
+    own_path = folder / f"{algo}.yml"
+    own = load_entries(own_path)
+    if env_id in own:
+        return copy.deepcopy(own[env_id]), f"{display_path(own_path)}[{env_id}]"
+    if algo not in CONTROLLERS:
+        return _zoo_baseline_entry(algo, env_id)
+    reference_path = folder / f"{BUDGET_ALGO}.yml"
+    reference = load_entries(reference_path)
+    if env_id not in reference:
+        raise ValueError(f"no {config_set} config for {algo} on {env_id}: neither {own_path} nor {reference_path} has an entry")
+    hyperparams = copy.deepcopy(reference[env_id])
+    hyperparams["policy"] = next(iter(algorithm_class(algo).policy_aliases))
+    budget = hyperparams.pop("max_centres", None)
+    if budget is not None:
+        hyperparams = with_centre_budget(algo, hyperparams, budget)
+    return hyperparams, f"{display_path(reference_path)}[{env_id}] with policy {hyperparams['policy']} (no {own_path.name} entry)"
+
+
 def _zoo_baseline_entry(algo: str, env_id: str) -> tuple[dict[str, Any], str]:
-    """rl_zoo3's own entry for the most similar task, else SB3's defaults (``MlpPolicy``)."""
+    """rl_zoo3's own entry for the env or for the most similar task, else SB3's defaults (``MlpPolicy``)."""
     import rl_zoo3
 
-    similar = ZOO_SIMILAR_TASK.get(env_id)
     path = Path(rl_zoo3.__file__).parent / "hyperparams" / f"{algo}.yml"
     entries = load_entries(path)
+    if env_id in entries:
+        return copy.deepcopy(entries[env_id]), f"rl_zoo3 hyperparams/{algo}.yml[{env_id}]"
+    similar = ZOO_SIMILAR_TASK.get(env_id)
     if similar is not None and similar in entries:
         return copy.deepcopy(entries[similar]), f"rl_zoo3 hyperparams/{algo}.yml[{similar}] (tuned for a similar task)"
     return {"policy": "MlpPolicy"}, "SB3 defaults (rl_zoo3 has no similar task)"

@@ -1,10 +1,12 @@
-"""The jobs of a sweep: algorithms × environments × seeds (× centre budgets), and where each run's files go.
+"""The jobs of a sweep: (algorithm, config set) × environments × seeds (× centre budgets), and where
+each run's files go.
 
-Layout under the results folder::
+Layout under the results folder, with ``<label>`` the algorithm key for its ``zoo`` config set and
+``<algo>-<set>`` for the others (:func:`~sb3_rkhs.experiments.configs.run_label`)::
 
-    <env>/<algo>/seed_<k>.csv                      # the paper grid (Figures 1-4)
-    <env>/<algo>/seed_<k>.json                     # its run status
-    budget/<env>/<algo>/centres_<b>/seed_<k>.csv   # the centre-budget sweep (Figure 5)
+    <env>/<label>/seed_<k>.csv                      # the env grid (Figures 1-4, the suite)
+    <env>/<label>/seed_<k>.json                     # its run status
+    budget/<env>/<label>/centres_<b>/seed_<k>.csv   # the centre-budget sweep (Figure 5)
 """
 
 import json
@@ -12,13 +14,20 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sb3_rkhs.experiments.configs import CENTRE_PARAMETER, RunConfig, resolve_config, short_name
+from sb3_rkhs.experiments.configs import CENTRE_PARAMETER, RunConfig, resolve_config, run_label, short_name, with_centre_budget
 
-#: discount of the discounted evaluation return (SPEC §5)
+#: discount of the discounted evaluation return
 EVAL_GAMMA = 0.99
 
-#: seed of the first evaluation episode: every run is evaluated from the same start states
+#: seed of the first evaluation episode (episode i of an evaluation is reset with EVAL_SEED + i, or
+#: with EVAL_SEED + seed + i under the ``per_seed`` convention)
 EVAL_SEED = 10_000
+
+#: evaluation-seed conventions: ``shared`` evaluates every run on the same episodes (seeds EVAL_SEED,
+#: EVAL_SEED + 1, ...), so that runs are compared on equal start states and noise; ``per_seed``
+#: evaluates the run of training seed k on episodes EVAL_SEED + k, EVAL_SEED + k + 1, ..., so that
+#: each seed meets episodes of its own (the convention of the Toy benchmarks)
+EVAL_SEEDINGS: tuple[str, ...] = ("shared", "per_seed")
 
 #: evaluation points per run when ``--eval-every`` is not given
 DEFAULT_EVAL_POINTS = 50
@@ -35,7 +44,9 @@ class Job:
     :param source: where the entry came from
     :param eval_every: env steps between evaluations
     :param eval_episodes: evaluation episodes per point
-    :param budget: the overridden centre budget (None: the entry's own; a paper-grid run)
+    :param budget: the overridden centre budget (None: the entry's own)
+    :param config_set: the config set the entry came from (see :data:`~sb3_rkhs.experiments.configs.CONFIG_SETS`)
+    :param eval_seeding: the evaluation-seed convention, one of :data:`EVAL_SEEDINGS`
     """
 
     algo: str
@@ -46,6 +57,8 @@ class Job:
     eval_every: int
     eval_episodes: int
     budget: int | None = None
+    config_set: str = "zoo"
+    eval_seeding: str = "shared"
 
     @property
     def config(self) -> RunConfig:
@@ -58,9 +71,19 @@ class Job:
         return int(float(self.hyperparams["n_timesteps"]))
 
     @property
+    def label(self) -> str:
+        """The algorithm and its config set as results and tables name them (``rkhs_ac``, ``ppo-defaults``)."""
+        return run_label(self.algo, self.config_set)
+
+    @property
+    def eval_seed(self) -> int:
+        """Seed of the run's first evaluation episode, by its convention (:data:`EVAL_SEEDINGS`)."""
+        return EVAL_SEED + (self.seed if self.eval_seeding == "per_seed" else 0)
+
+    @property
     def name(self) -> str:
-        """A short label, e.g. ``toy/rkhs_ac/seed_0`` or ``budget/toy/rkhs_ac/centres_5/seed_0``."""
-        parts = [short_name(self.env_id), self.algo]
+        """A short label, e.g. ``toy/rkhs_ac/seed_0`` or ``budget/toy/para-paper/centres_5/seed_0``."""
+        parts = [short_name(self.env_id), self.label]
         if self.budget is not None:
             parts = ["budget", *parts, f"centres_{self.budget}"]
         return "/".join([*parts, f"seed_{self.seed}"])
@@ -84,7 +107,7 @@ class Job:
         spec = asdict(self)
         spec.pop("source")
         spec["eval_gamma"] = EVAL_GAMMA
-        spec["eval_seed"] = EVAL_SEED
+        spec["eval_seed"] = self.eval_seed
         return json.loads(json.dumps(spec))
 
 
@@ -101,80 +124,90 @@ def eval_interval(timesteps: int, eval_every: int | None) -> int:
     return max(1, timesteps // DEFAULT_EVAL_POINTS)
 
 
-def _check_counts(seeds: int, eval_episodes: int, timesteps: int | None) -> None:
+def _check_counts(seeds: int, eval_episodes: int, timesteps: int | None, eval_seeding: str) -> None:
     if seeds < 1:
         raise ValueError(f"--seeds must be at least 1, got {seeds}")
     if eval_episodes < 1:
         raise ValueError(f"--eval-episodes must be at least 1, got {eval_episodes}")
     if timesteps is not None and timesteps < 1:
         raise ValueError(f"--timesteps must be positive, got {timesteps}")
+    if eval_seeding not in EVAL_SEEDINGS:
+        raise ValueError(f"--eval-seeding must be one of {EVAL_SEEDINGS}, got {eval_seeding!r}")
 
 
-def paper_grid(
+def env_grid(
     env_ids: list[str],
-    algos: list[str],
+    algos: list[tuple[str, str]],
     seeds: int,
     config_dir: Path,
     timesteps: int | None = None,
     eval_every: int | None = None,
     eval_episodes: int = 10,
+    eval_seeding: str = "shared",
 ) -> list[Job]:
-    """Every algorithm on every env with seeds ``0 .. seeds-1``, all at the env's budget.
+    """Every (algorithm, config set) on every env with seeds ``0 .. seeds-1``, all at the env's budget.
 
     :param env_ids: Gymnasium ids
-    :param algos: algorithm keys (available ones: see :func:`~sb3_rkhs.experiments.configs.resolve_algos`)
+    :param algos: (algorithm key, config set) pairs (see :func:`~sb3_rkhs.experiments.configs.resolve_algos`)
     :param seeds: number of seeds
-    :param config_dir: the zoo config folder
-    :param timesteps: env-step budget of every run (None: each env's from its ``rkhs_ac`` entry)
+    :param config_dir: the config folder
+    :param timesteps: env-step budget of every run (None: each env's, from the ``rkhs_ac`` entry of each set)
     :param eval_every: env steps between evaluations (None: 1/50 of the budget)
     :param eval_episodes: evaluation episodes per point
+    :param eval_seeding: the evaluation-seed convention, one of :data:`EVAL_SEEDINGS`
     """
-    _check_counts(seeds, eval_episodes, timesteps)
+    _check_counts(seeds, eval_episodes, timesteps, eval_seeding)
     jobs = []
     for env_id in env_ids:
-        for algo in algos:
-            config = resolve_config(algo, env_id, config_dir, timesteps)
+        for algo, config_set in algos:
+            config = resolve_config(algo, env_id, config_dir, timesteps, config_set=config_set)
             every = eval_interval(int(config.hyperparams["n_timesteps"]), eval_every)
             jobs += [
-                Job(algo, env_id, seed, config.hyperparams, config.source, every, eval_episodes) for seed in range(seeds)
+                Job(algo, env_id, seed, config.hyperparams, config.source, every, eval_episodes, None, config_set, eval_seeding)
+                for seed in range(seeds)
             ]
     return jobs
 
 
 def budget_grid(
     budgets: list[int],
-    algos: list[str],
+    algos: list[tuple[str, str]],
     seeds: int,
     config_dir: Path,
     env_id: str = "rkhs/Toy-v0",
     timesteps: int | None = None,
     eval_every: int | None = None,
     eval_episodes: int = 10,
+    eval_seeding: str = "shared",
 ) -> list[Job]:
     """The centre-budget sweep (paper Figure 5): each controller with each budget and seed.
 
-    :param budgets: centre budgets (``max_centres`` or ``n_centres``, see :data:`CENTRE_PARAMETER`)
-    :param algos: controller keys
+    :param budgets: centre budgets (``max_centres`` or the policy's ``n_centres``, see
+        :data:`~sb3_rkhs.experiments.configs.CENTRE_PARAMETER`)
+    :param algos: (controller key, config set) pairs
     :param seeds: number of seeds
-    :param config_dir: the zoo config folder
+    :param config_dir: the config folder
     :param env_id: Gymnasium id (Toy in the paper)
     :param timesteps: env-step budget (None: the env's)
     :param eval_every: env steps between evaluations (None: 1/50 of the budget)
     :param eval_episodes: evaluation episodes per point
+    :param eval_seeding: the evaluation-seed convention, one of :data:`EVAL_SEEDINGS`
     """
-    _check_counts(seeds, eval_episodes, timesteps)
-    bad = [algo for algo in algos if algo not in CENTRE_PARAMETER]
+    _check_counts(seeds, eval_episodes, timesteps, eval_seeding)
+    bad = [algo for algo, _ in algos if algo not in CENTRE_PARAMETER]
     if bad:
         raise ValueError(f"{bad} have no centre budget; the budget sweep runs {sorted(CENTRE_PARAMETER)}")
     if not budgets or any(b < 1 for b in budgets):
         raise ValueError(f"budgets must be positive integers, got {budgets}")
     jobs = []
     for budget in budgets:
-        for algo in algos:
-            config = resolve_config(algo, env_id, config_dir, timesteps, {CENTRE_PARAMETER[algo]: int(budget)})
-            every = eval_interval(int(config.hyperparams["n_timesteps"]), eval_every)
+        for algo, config_set in algos:
+            config = resolve_config(algo, env_id, config_dir, timesteps, config_set=config_set)
+            hyperparams = with_centre_budget(algo, config.hyperparams, int(budget))
+            source = f"{config.source}, with {CENTRE_PARAMETER[algo]}={int(budget)}"
+            every = eval_interval(int(hyperparams["n_timesteps"]), eval_every)
             jobs += [
-                Job(algo, env_id, seed, config.hyperparams, config.source, every, eval_episodes, int(budget))
+                Job(algo, env_id, seed, hyperparams, source, every, eval_episodes, int(budget), config_set, eval_seeding)
                 for seed in range(seeds)
             ]
     return jobs

@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
-from sb3_rkhs.experiments.grid import EVAL_GAMMA, EVAL_SEED, Job
+from sb3_rkhs.experiments.grid import EVAL_GAMMA, Job
 
-#: the tidy CSV's columns, one row per evaluation point: the run (algorithm key, Gymnasium id, seed,
+#: the tidy CSV's columns, one row per evaluation point: the run (algorithm label, Gymnasium id, seed,
 #: overridden centre budget or empty), env steps so far (every training step), the model's iteration
 #: count (see :func:`~sb3_rkhs.experiments.curves.iteration_of`), training wall seconds so far
 #: (evaluation excluded), and the mean undiscounted and discounted (γ = 0.99) evaluation returns of
@@ -103,13 +103,13 @@ def execute(job: Job) -> RunResult:
 
         built = build_model(job.config, job.seed)
         callback = CurveCallback(
-            job.env_id, job.eval_every, job.eval_episodes, EVAL_GAMMA, EVAL_SEED, built.env_kwargs, built.wrapper
+            job.env_id, job.eval_every, job.eval_episodes, EVAL_GAMMA, job.eval_seed, built.env_kwargs, built.wrapper
         )
         built.model.learn(built.n_timesteps, callback=[callback, *built.callbacks])
         curve = callback.curve
         rows = [
             {
-                "algo": job.algo,
+                "algo": job.label,
                 "env": job.env_id,
                 "seed": job.seed,
                 "budget": "" if job.budget is None else job.budget,
@@ -218,7 +218,8 @@ def record(results: Path, result: RunResult) -> None:
         write_csv(job.csv_path(results), result.rows)
     status = {
         "state": result.state,
-        "algo": job.algo,
+        "algo": job.label,
+        "config_set": job.config_set,
         "env": job.env_id,
         "seed": job.seed,
         "budget": job.budget,

@@ -75,24 +75,23 @@ class RKHSPolicy(StateBandwidthMixin, BaseGaussianPolicy):
             return np.zeros((observations.shape[0], self.action_dim))
         return self.expansion(observations)
 
-    def log_prob_gradient(self, observations: np.ndarray, actions: np.ndarray) -> KernelExpansion:
-        """The functional gradient of Σ_t log π(a_t|s_t) in H_K (paper eq. 9).
+    def log_prob_gradient(self, observations: np.ndarray, actions: np.ndarray, weights: np.ndarray | None = None) -> KernelExpansion:
+        """The functional gradient of Σ_t w_t log π(a_t|s_t) in H_K (paper eq. 9).
 
-        ∇_h log π(a|s) = K(s, ·) Σ⁻¹(a − h(s)): one centre s with coefficient Σ⁻¹(a − c − h(s)).
+        ∇_h log π(a|s) = K(s, ·) Σ⁻¹(a − h(s)): one centre s with coefficient Σ⁻¹(a − c − h(s)), so
+        the weighted sum has the centres s_t and the coefficients w_t Σ⁻¹(a_t − c − h(s_t)).
 
         :param observations: (N, d) states
         :param actions: (N, m) actions
+        :param weights: (N,) weights w_t (None: all 1)
         """
         assert self.kernel is not None, "the kernel bandwidth is resolved from the first batch; call initialize()"
-        return KernelExpansion(self.kernel, observations, self.score(observations, actions))
+        score = self.score(observations, actions)
+        return KernelExpansion(self.kernel, observations, score if weights is None else weights[:, None] * score)
 
     def with_mean(self, expansion: KernelExpansion) -> "RKHSPolicy":
         """A copy of this policy whose mean function is ``expansion`` (σ and kernel shared by value)."""
-        clone = object.__new__(RKHSPolicy)
-        clone.__dict__.update(self.__dict__)
-        clone.log_sigma = self.log_sigma.copy()
-        clone.expansion = expansion
-        return clone
+        return self._copy_with(expansion=expansion)
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:

@@ -23,50 +23,156 @@ logging, save/load) is shared with :class:`~sb3_rkhs.RKHSActorCritic`, which thi
 from typing import Any, ClassVar
 
 import numpy as np
+import torch as th
 from scipy.special import logsumexp
-from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_rkhs.common.base import check_int
+from sb3_rkhs.common.base import BaseKernelActorCritic
 from sb3_rkhs.common.critic import CriticFit
 from sb3_rkhs.common.rollout import EpisodeBatch
+from sb3_rkhs.common.sparsification import KernelSparsification
+from sb3_rkhs.common.constants import SCALE_EPS
 from sb3_rkhs.comparators.exp_family.policies import ExpFamilyPolicy
 from sb3_rkhs.expansion import KernelExpansion
-from sb3_rkhs.rkhs_ac.rkhs_ac import RKHSActorCritic
+
+#: ``sigma_mode="gradient"`` caps the temperature τ here (τ = 1 is where f starts)
+TEMPERATURE_MAX = 2.0
 
 
-class ExpFamilyRKHSActorCritic(RKHSActorCritic):
+class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
     """Compatible actor-critic with an exponential-family RKHS policy on S × A (the paper's RKHS1).
 
-    Fairness with :class:`~sb3_rkhs.RKHSActorCritic` (paper §4): the same ``kernel``/``bandwidth``
-    options for κ_S, the same centre budget ``max_centres`` and KMP sparsification, and the same
-    samples per iteration and line-search grid (the shared loop's arguments).
+    What the policy *is* goes in ``policy_kwargs`` (see
+    :class:`~sb3_rkhs.comparators.exp_family.policies.ExpFamilyPolicy`): the action grid
+    ``action_grid``, the kernel options of κ_S (the same as RKHSActorCritic's, resolved by the same
+    code) and ``action_bandwidth``. Fairness with :class:`~sb3_rkhs.RKHSActorCritic` (paper §4):
+    the same centre budget ``max_centres`` and KMP sparsification, and the same samples per
+    iteration and line-search grid (the shared loop's arguments). The σ options drive the
+    temperature τ (see the module docstring).
 
-    :param policy: ``"ExpFamilyPolicy"`` or the class; kernel options (``kernel``, ``bandwidth``,
-        ``bandwidth_scale``, ``action_bandwidth``) go in ``policy_kwargs``
+    :param policy: ``"ExpFamilyPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
-    :param action_grid: grid points per action dimension of the policy's support
-    :param kwargs: the arguments of :class:`~sb3_rkhs.RKHSActorCritic` (``max_centres``,
-        ``grad_max_centres``, tolerances, KMP sizes) and of the shared loop
+    :param gamma: discount factor γ in (0, 1]
+    :param n_episodes: whole episodes collected per iteration
+    :param step_size: ``"importance"``, ``"line_search"`` or a fixed step in nats
+    :param n_step_candidates: size of the line-search grid
+    :param line_search_episodes: episodes per candidate with ``step_size="line_search"``
+    :param line_search_deterministic: score rollout candidates with their greedy action (True) or by sampling
+    :param min_ess_fraction: ESS floor of the importance line search, as a fraction of the episodes
+    :param sigma_mode: how τ changes: ``"decay"``, ``"schedule"`` or ``"gradient"``
+    :param sigma_schedule: with ``sigma_mode="schedule"``, the schedule whose ratio to its start is τ
+    :param sigma_decay: multiplicative τ decay per iteration
+    :param sigma_min: τ's floor is ``sigma_min`` over the σ the schedule starts from (see the module docstring)
+    :param sigma_lr: step on log τ in ``"gradient"`` mode
+    :param baseline: ``"kernel"``, ``"constant"`` or ``"none"``
+    :param critic: ``"ridge"`` or ``"kmp"``
+    :param critic_ridge: ridge of the critic fit
+    :param critic_max_centres: budget of points of the KMP critic
+    :param gradient: ``"vanilla"`` or ``"natural"`` (the compatible critic's weights)
+    :param bootstrap_truncated: bootstrap returns with V where an episode is truncated
+    :param max_centres: centre budget of f
+    :param tolerance: relative KMP tolerance of f's sparsification
+    :param grad_max_centres: centre budget of the sparsified gradient (None: half of ``max_centres``)
+    :param grad_tolerance: relative KMP tolerance of the gradient sparsification
+    :param kmp_max_points: fitting points of each KMP call are subsampled to at most this many
+    :param kmp_max_candidates: candidate centres of each KMP call are subsampled to at most this many
+    :param n_threads: BLAS threads used during ``learn``
+    :param policy_kwargs: keyword arguments of :class:`~sb3_rkhs.comparators.exp_family.policies.ExpFamilyPolicy`
+    :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``
+    :param tensorboard_log: TensorBoard log folder
+    :param seed: random seed
+    :param verbose: 0 none, 1 training information, 2 debug
+    :param device: torch device (unused by the numerics)
+    :param _init_setup_model: whether to build the policy at construction
+
+    The loop's parameters are documented in full in :class:`~sb3_rkhs.common.base.BaseKernelActorCritic`.
     """
 
     policy_aliases: ClassVar[dict[str, type]] = {"ExpFamilyPolicy": ExpFamilyPolicy}
     policy: ExpFamilyPolicy
 
-    def __init__(self, policy: str | type[ExpFamilyPolicy], env: GymEnv | str | None, action_grid: int = 21, **kwargs: Any) -> None:
-        self.action_grid = action_grid
-        super().__init__(policy, env, **kwargs)
+    def __init__(
+        self,
+        policy: str | type[ExpFamilyPolicy],
+        env: GymEnv | str | None,
+        gamma: float = 0.99,
+        n_episodes: int = 10,
+        step_size: str | float | Schedule = "importance",
+        n_step_candidates: int = 50,
+        line_search_episodes: int = 1,
+        line_search_deterministic: bool = True,
+        min_ess_fraction: float = 0.3,
+        sigma_mode: str = "decay",
+        sigma_schedule: float | str | Schedule | None = None,
+        sigma_decay: float = 0.93,
+        sigma_min: float = 0.02,
+        sigma_lr: float = 0.1,
+        baseline: str = "kernel",
+        critic: str = "ridge",
+        critic_ridge: float = 0.1,
+        critic_max_centres: int = 200,
+        gradient: str = "vanilla",
+        bootstrap_truncated: bool = True,
+        max_centres: int = 100,
+        tolerance: float = 1e-4,
+        grad_max_centres: int | None = None,
+        grad_tolerance: float = 1e-3,
+        kmp_max_points: int = 2000,
+        kmp_max_candidates: int = 1000,
+        n_threads: int | None = 1,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        seed: int | None = None,
+        verbose: int = 0,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
+    ) -> None:
+        super().__init__(
+            policy,
+            env,
+            gamma=gamma,
+            n_episodes=n_episodes,
+            step_size=step_size,
+            n_step_candidates=n_step_candidates,
+            line_search_episodes=line_search_episodes,
+            line_search_deterministic=line_search_deterministic,
+            min_ess_fraction=min_ess_fraction,
+            sigma_mode=sigma_mode,
+            sigma_schedule=sigma_schedule,
+            sigma_decay=sigma_decay,
+            sigma_min=sigma_min,
+            sigma_lr=sigma_lr,
+            baseline=baseline,
+            critic=critic,
+            critic_ridge=critic_ridge,
+            critic_max_centres=critic_max_centres,
+            gradient=gradient,
+            bootstrap_truncated=bootstrap_truncated,
+            n_threads=n_threads,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            seed=seed,
+            verbose=verbose,
+            device=device,
+            _init_setup_model=False,
+        )
+        self.max_centres = max_centres
+        self.tolerance = tolerance
+        self.grad_max_centres = grad_max_centres
+        self.grad_tolerance = grad_tolerance
+        self.kmp_max_points = kmp_max_points
+        self.kmp_max_candidates = kmp_max_candidates
+        if _init_setup_model:
+            self._setup_model()
 
-    def _check_hyperparameters(self) -> None:
-        super()._check_hyperparameters()
-        check_int("action_grid", self.action_grid, 2)
-        if "action_grid" in (self.policy_kwargs or {}):
-            raise ValueError(f"action_grid is an argument of {type(self).__name__}, not policy_kwargs")
+    def _validate_hyperparameters(self) -> None:
+        super()._validate_hyperparameters()
+        self._validate_sparsification()
 
     # ----------------------------------------------------------------- representation hooks
-    def _policy_options(self) -> dict[str, Any]:
-        return {"action_grid": int(self.action_grid)}
-
-    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray | None = None) -> np.ndarray:
+    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
         return self.policy.compatible_gram(batch.observations, batch.actions)
 
     def _grid_points(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -74,6 +180,7 @@ class ExpFamilyRKHSActorCritic(RKHSActorCritic):
 
         :return: the (P, d + m) points and their state and grid indices
         """
+        assert self._rng is not None
         n_grid = self.policy.grid.shape[0]
         total = observations.shape[0] * n_grid
         flat = np.arange(total) if total <= self.kmp_max_points else np.sort(self._rng.choice(total, self.kmp_max_points, replace=False))
@@ -87,7 +194,7 @@ class ExpFamilyRKHSActorCritic(RKHSActorCritic):
             weights = weights / self.policy.temperature
         points, state, action = self._grid_points(obs)
         values = self.policy.score_values_on_grid(obs, batch.actions, weights, obs)[state, action]
-        return self._sparsify(points, values[:, None], points, self.gradient_budget, self.grad_tolerance)
+        return self._sparse_gradient(self.policy.kernel, points, values[:, None])
 
     def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
         """(N, G) change of f per unit step at every state and grid action."""
@@ -113,27 +220,27 @@ class ExpFamilyRKHSActorCritic(RKHSActorCritic):
 
     def _apply_step(self, direction: KernelExpansion, step: float, batch: EpisodeBatch) -> None:
         """f ← f + η ĝ, then KMP back to ``max_centres`` on f's centres and the batch's states × grid."""
-        updated = self.policy.expansion + step * direction
         grid_points, _, _ = self._grid_points(batch.observations)
-        points = np.concatenate([updated.centres, grid_points])
-        self.policy.expansion = self._sparsify(points, updated(points), updated.centres, self.max_centres, self.tolerance)
+        self.policy.expansion = self._sparse_step(self.policy.expansion, direction, step, grid_points)
 
     def _update_exploration(self, batch: EpisodeBatch, fit: CriticFit) -> None:
-        """τ follows σ's schedule relative to σ's initial value (decay, schedule, or a step on log τ)."""
+        """τ follows σ's rule relative to σ's starting value σ₀ (decay, schedule, or a step on log τ),
+        floored at ``sigma_min / σ₀``; σ₀ is the schedule's start, else the policy's ``sigma_init``."""
         policy = self.policy
-        sigma0 = self.sigma_schedule(1.0) if self.sigma_mode == "schedule" else float(self.sigma_init)
+        schedule = self.sigma_schedule_fn
+        sigma0 = schedule(1.0) if schedule is not None else policy.sigma_init
         if self.sigma_mode == "decay":
             tau = policy.temperature * self.sigma_decay
-        elif self.sigma_mode == "schedule":
-            tau = self.sigma_schedule(self._current_progress_remaining) / sigma0
+        elif schedule is not None:
+            tau = schedule(self._current_progress_remaining) / sigma0
         else:
             scale = float(np.std(fit.advantages))
             score = policy.temperature_score(batch.observations, batch.actions)
-            step = float(np.mean(fit.advantages / scale * score)) if scale > 1e-12 else 0.0
-            tau = min(policy.temperature * float(np.exp(self.sigma_lr * step)), 2.0)
+            step = float(np.mean(fit.advantages / scale * score)) if scale > SCALE_EPS else 0.0
+            tau = min(policy.temperature * float(np.exp(self.sigma_lr * step)), TEMPERATURE_MAX)
         policy.temperature = max(tau, self.sigma_min / sigma0)
-        self.logger.record("train/sigma", policy.temperature)
         self.logger.record("train/temperature", policy.temperature)
 
-    def _log_representation(self) -> None:
-        self.logger.record("train/h_rkhs_norm", self.policy.expansion.norm())
+    def _log_update(self, direction: KernelExpansion) -> None:
+        self.logger.record("train/grad_rkhs_norm", direction.norm())
+        self.logger.record("train/f_rkhs_norm", self.policy.expansion.norm())

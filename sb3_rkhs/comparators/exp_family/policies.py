@@ -35,8 +35,12 @@ from scipy.special import logsumexp, softmax
 
 from sb3_rkhs.common.bandwidth import StateBandwidthMixin, resolve_bandwidth
 from sb3_rkhs.common.policies import BaseKernelPolicy
+from sb3_rkhs.common.validation import check_int, check_positive
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
+
+#: logits within this relative distance of the largest count as tied for the greedy action
+TIE_TOLERANCE = 1e-12
 
 #: kernels whose product over (s, a) is the same kernel on the joint space with concatenated bandwidths
 PRODUCT_KERNELS = ("rbf", "gaussian", "laplacian")
@@ -59,7 +63,9 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
     :param bandwidth_scale: multiplies the ``"range"`` and ``"auto"`` bandwidths (κ_S's and κ_A's)
     :param action_bandwidth: κ_A's bandwidth: a positive float, a per-dimension array or ``"range"``
         (a tenth of each action dimension's range)
-    :param sigma_init: accepted for the loop's interface; τ starts at 1 whatever σ's initial value
+    :param sigma_init: the σ (a fraction of the action half-range) that τ = 1 stands for: τ starts at 1
+        and follows the loop's σ rule relative to it, floored at ``sigma_min / sigma_init`` (the
+        Gaussian controllers' σ schedule, applied to the temperature)
     :param seed: seed of the generator used by ``predict(deterministic=False)``
     """
 
@@ -79,8 +85,8 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         self._init_bandwidth_options(kernel, bandwidth, bandwidth_scale)
         if kernel not in PRODUCT_KERNELS:
             raise ValueError(f"RKHS1's product kernel on S x A needs a kernel in {PRODUCT_KERNELS}, got {kernel!r}")
-        if isinstance(action_grid, bool) or not isinstance(action_grid, (int, np.integer)) or action_grid < 2:
-            raise ValueError(f"action_grid must be an integer >= 2, got {action_grid!r}")
+        check_int("action_grid", action_grid, 2)
+        self.sigma_init = check_positive("sigma_init", sigma_init, "a positive fraction of the action half-range")
         if isinstance(action_bandwidth, str) and action_bandwidth != "range":
             raise ValueError(f"action_bandwidth must be a positive float, an array or 'range', got {action_bandwidth!r}")
         self.action_grid = int(action_grid)
@@ -180,7 +186,7 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         """The grid action of largest f(s, ·), ties to the point nearest the box centre."""
         logits = self.logits(observations)
         best = logits.max(axis=1, keepdims=True)
-        tied = logits >= best - 1e-12 * np.maximum(1.0, np.abs(best))
+        tied = logits >= best - TIE_TOLERANCE * np.maximum(1.0, np.abs(best))
         return self.grid[np.argmin(np.where(tied, self._grid_distance, np.inf), axis=1)]
 
     # ----------------------------------------------------------------- gradient features
@@ -189,29 +195,14 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         probs = self.probabilities(observations)
         return probs, self.action_kernel(actions, self.grid) - probs @ self._grid_gram
 
-    def score_expansion(self, observations: np.ndarray, actions: np.ndarray, weights: np.ndarray) -> KernelExpansion:
-        """Σ_t w_t ψ_t as an expansion on S × A, with ψ_t = k((s_t, a_t), ·) − E_{b∼π_f(·|s_t)} k((s_t, b), ·).
-
-        Centres (s_t, a_t) carry w_t and centres (s_t, b_j) carry −w_t p_j(s_t) (N (1 + G) centres).
-        ∇_f log π_f(a|s) = ψ/τ, so ``weights = Â/(N τ)`` gives the functional policy gradient.
-
-        :param observations: (N, d) states
-        :param actions: (N, m) actions
-        :param weights: (N,) per-sample weights
-        """
-        n, g = observations.shape[0], self.grid.shape[0]
-        probs = self.probabilities(observations)
-        centres = np.vstack([
-            np.hstack([observations, actions]),
-            np.hstack([np.repeat(observations, g, axis=0), np.tile(self.grid, (n, 1))]),
-        ])
-        coefs = np.concatenate([weights, -(weights[:, None] * probs).ravel()])[:, None]
-        return KernelExpansion(self.kernel, centres, coefs)
-
     def score_values_on_grid(
         self, observations: np.ndarray, actions: np.ndarray, weights: np.ndarray, at: np.ndarray
     ) -> np.ndarray:
-        """(M, G) values of :meth:`score_expansion` at (s, b_k) for each s in ``at``, in O(M N G) without the expansion.
+        """(M, G) values of Σ_t w_t ψ_t at (s, b_k) for each s in ``at``, in O(M N G) without forming the expansion.
+
+        ψ_t = k((s_t, a_t), ·) − E_{b∼π_f(·|s_t)} k((s_t, b), ·): as an expansion on S × A it has the
+        centres (s_t, a_t) with weight w_t and (s_t, b_j) with weight −w_t p_j(s_t) (N (1 + G)
+        centres); ∇_f log π_f(a|s) = ψ/τ, so ``weights = Â/(N τ)`` gives the functional policy gradient.
 
         :param observations: (N, d) states
         :param actions: (N, m) actions
@@ -237,11 +228,7 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
 
     def with_function(self, expansion: KernelExpansion) -> "ExpFamilyPolicy":
         """A copy of this policy whose f is ``expansion`` (τ and kernels shared by value)."""
-        clone = object.__new__(type(self))
-        clone.__dict__.update(self.__dict__)
-        clone.log_sigma = self.log_sigma.copy()
-        clone.expansion = expansion
-        return clone
+        return self._copy_with(expansion=expansion)
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:

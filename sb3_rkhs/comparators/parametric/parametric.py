@@ -24,15 +24,17 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+import torch as th
 from scipy.linalg import cho_factor, cho_solve
-from stable_baselines3.common.type_aliases import GymEnv
+from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_rkhs.common.base import BaseKernelActorCritic, check_int
+from sb3_rkhs.common.gaussian import GaussianKernelActorCritic
 from sb3_rkhs.common.rollout import EpisodeBatch
+from sb3_rkhs.common.validation import check_positive
 from sb3_rkhs.comparators.parametric.policies import ParametricPolicy
 
-#: policy arguments that ParametricActorCritic owns (they are constructor arguments, not policy_kwargs)
-OWNED_POLICY_OPTIONS = ("n_centres", "centres", "init_scale")
+#: ParaC's default ``init_scale`` (initial weights' std in action half-ranges): with W = 0 the centre gradient vanishes
+ADAPTED_INIT_SCALE = 0.1
 
 
 @dataclass
@@ -52,27 +54,53 @@ class ParametricDirection:
         return np.concatenate(parts)
 
 
-class ParametricActorCritic(BaseKernelActorCritic):
+class ParametricActorCritic(GaussianKernelActorCritic):
     """Compatible actor-critic with a parametric kernel-network mean (the paper's Para, Nat and ParaC).
 
-    Fairness with :class:`~sb3_rkhs.RKHSActorCritic` (paper §4): the kernel options are the
-    policy's ``kernel``/``bandwidth``/``bandwidth_scale`` (resolved by the same code), ``n_centres``
-    is the budget that ``max_centres`` caps for the RKHS methods, and the samples per iteration
-    (``n_episodes``) and the line-search grid (``n_step_candidates``, ``step_size``) are the
-    shared loop's arguments.
+    What the policy *is* goes in ``policy_kwargs`` (see
+    :class:`~sb3_rkhs.comparators.parametric.policies.ParametricPolicy`): the number of centres
+    ``n_centres`` (the parametric budget, which ``max_centres`` caps for the RKHS methods), their
+    placement ``centres``, the initial weights' scale ``init_scale``, the kernel options (resolved
+    by the same code as RKHSActorCritic's, so that the same options give the same κ) and
+    ``sigma_init``. How it learns is this constructor's: the shared loop's arguments (the same
+    samples per iteration and line-search grid as RKHSActorCritic's, paper §4) and the three below.
 
-    :param policy: ``"ParametricPolicy"`` or the class; the kernel options go in ``policy_kwargs``
+    :param policy: ``"ParametricPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
-    :param n_centres: number n of centres
-    :param centres: placement: ``"auto"``, ``"grid"``, ``"lhs"``, ``"batch"`` or an (n, d) array
-        (see :mod:`sb3_rkhs.comparators.parametric.policies`)
+    :param gamma: discount factor γ in (0, 1]
+    :param n_episodes: whole episodes collected per iteration
+    :param step_size: ``"importance"``, ``"line_search"`` or a fixed step in action half-ranges
+    :param n_step_candidates: size of the line-search grid
+    :param line_search_episodes: episodes per candidate with ``step_size="line_search"``
+    :param line_search_deterministic: score rollout candidates with their mean action (True) or by sampling
+    :param min_ess_fraction: ESS floor of the importance line search, as a fraction of the episodes
+    :param sigma_mode: ``"decay"``, ``"schedule"`` or ``"gradient"``
+    :param sigma_schedule: σ schedule of ``sigma_mode="schedule"``
+    :param sigma_decay: multiplicative σ decay per iteration
+    :param sigma_min: floor of σ as a fraction of the half-range
+    :param sigma_lr: step on log σ in ``"gradient"`` mode
+    :param baseline: ``"kernel"``, ``"constant"`` or ``"none"``
+    :param critic: ``"ridge"`` or ``"kmp"``
+    :param critic_ridge: ridge of the critic fit
+    :param critic_max_centres: budget of points of the KMP critic
+    :param gradient: ``"vanilla"`` or ``"natural"`` (the compatible critic's weights)
+    :param bootstrap_truncated: bootstrap returns with V where an episode is truncated
     :param natural: take the natural gradient F⁻¹∇ (Nat) instead of the Euclidean one
     :param fisher_ridge: ridge of the Fisher matrix, relative to the mean of its diagonal
-    :param adapt_centres: move the centres by their gradient too (ParaC)
-    :param init_scale: std of the initial weights in action half-ranges, drawn from the seed; None
-        gives 0.1 with ``adapt_centres`` and 0 (h = 0) without, and always 0 with centres from the
-        first batch (a positive value is an error there)
-    :param kwargs: the actor-critic loop's hyperparameters, see :class:`BaseKernelActorCritic`
+    :param adapt_centres: move the centres by their gradient too (ParaC); unless ``policy_kwargs``
+        says otherwise, the weights then start random with ``init_scale=0.1`` (with W = 0 the
+        centre gradient vanishes), except with centres from the first batch, where they start at 0
+        (see :meth:`_setup_model`)
+    :param n_threads: BLAS threads used during ``learn``
+    :param policy_kwargs: keyword arguments of :class:`~sb3_rkhs.comparators.parametric.policies.ParametricPolicy`
+    :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``
+    :param tensorboard_log: TensorBoard log folder
+    :param seed: random seed
+    :param verbose: 0 none, 1 training information, 2 debug
+    :param device: torch device (unused by the numerics)
+    :param _init_setup_model: whether to build the policy at construction
+
+    The loop's parameters are documented in full in :class:`~sb3_rkhs.common.base.BaseKernelActorCritic`.
     """
 
     policy_aliases: ClassVar[dict[str, type]] = {"ParametricPolicy": ParametricPolicy}
@@ -82,79 +110,125 @@ class ParametricActorCritic(BaseKernelActorCritic):
         self,
         policy: str | type[ParametricPolicy],
         env: GymEnv | str | None,
-        n_centres: int = 100,
-        centres: str | np.ndarray = "auto",
+        gamma: float = 0.99,
+        n_episodes: int = 10,
+        step_size: str | float | Schedule = "importance",
+        n_step_candidates: int = 50,
+        line_search_episodes: int = 1,
+        line_search_deterministic: bool = True,
+        min_ess_fraction: float = 0.3,
+        sigma_mode: str = "decay",
+        sigma_schedule: float | str | Schedule | None = None,
+        sigma_decay: float = 0.93,
+        sigma_min: float = 0.02,
+        sigma_lr: float = 0.1,
+        baseline: str = "kernel",
+        critic: str = "ridge",
+        critic_ridge: float = 0.1,
+        critic_max_centres: int = 200,
+        gradient: str = "vanilla",
+        bootstrap_truncated: bool = True,
         natural: bool = False,
         fisher_ridge: float = 1e-2,
         adapt_centres: bool = False,
-        init_scale: float | None = None,
-        **kwargs: Any,
+        n_threads: int | None = 1,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        seed: int | None = None,
+        verbose: int = 0,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
     ) -> None:
-        self.n_centres = n_centres
-        self.centres = centres
-        self.natural = bool(natural)
+        super().__init__(
+            policy,
+            env,
+            gamma=gamma,
+            n_episodes=n_episodes,
+            step_size=step_size,
+            n_step_candidates=n_step_candidates,
+            line_search_episodes=line_search_episodes,
+            line_search_deterministic=line_search_deterministic,
+            min_ess_fraction=min_ess_fraction,
+            sigma_mode=sigma_mode,
+            sigma_schedule=sigma_schedule,
+            sigma_decay=sigma_decay,
+            sigma_min=sigma_min,
+            sigma_lr=sigma_lr,
+            baseline=baseline,
+            critic=critic,
+            critic_ridge=critic_ridge,
+            critic_max_centres=critic_max_centres,
+            gradient=gradient,
+            bootstrap_truncated=bootstrap_truncated,
+            n_threads=n_threads,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            seed=seed,
+            verbose=verbose,
+            device=device,
+            _init_setup_model=False,
+        )
+        self.natural = natural
         self.fisher_ridge = fisher_ridge
-        self.adapt_centres = bool(adapt_centres)
-        self.init_scale = init_scale
-        super().__init__(policy, env, **kwargs)
+        self.adapt_centres = adapt_centres
+        if _init_setup_model:
+            self._setup_model()
 
-    def _check_hyperparameters(self) -> None:
-        super()._check_hyperparameters()
-        check_int("n_centres", self.n_centres, 1)
-        if not (isinstance(self.fisher_ridge, (int, float)) and np.isfinite(self.fisher_ridge) and self.fisher_ridge > 0):
-            raise ValueError(f"fisher_ridge must be positive and finite, got {self.fisher_ridge}")
-        if self.init_scale is not None and not (np.isfinite(self.init_scale) and self.init_scale >= 0):
-            raise ValueError(f"init_scale must be a finite fraction >= 0 of the action half-range, got {self.init_scale}")
+    def _validate_hyperparameters(self) -> None:
+        super()._validate_hyperparameters()
+        for name in ("natural", "adapt_centres"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+        check_positive("fisher_ridge", self.fisher_ridge)
         if self.natural and self.gradient == "natural":
             raise ValueError(
                 "natural=True preconditions the vanilla gradient by F⁻¹; gradient='natural' uses the critic's "
                 "compatible weights instead; choose one"
             )
-        owned = sorted(set(OWNED_POLICY_OPTIONS) & set(self.policy_kwargs or {}))
-        if owned:
-            raise ValueError(f"{owned} are arguments of {type(self).__name__}, not policy_kwargs")
 
     def _setup_model(self) -> None:
         """Build the policy; with centres from the first batch the weights start at zero.
 
-        Centres placed on the first batch's states (``centres="batch"``, or ``"auto"`` on an
-        unbounded box) do not exist while that batch is collected, so it is collected with h = 0.
-        Random initial weights put on them would make that batch off-policy for the first update
-        (the critic, the gradient and the importance-sampled line search all take it as drawn
-        from the new policy), and on the clustered states of one batch their sum is large: on the
-        quadcopter ParaC's default 0.1 half-range per weight gave a mean of up to 1.2 half-ranges
-        at once, and one seed in five never recovered (0.01 return). ParaC's centre gradient,
-        zero while W = 0, is live from the second iteration on, but it is proportional to W and
-        so starts small: on the quadcopter the centres moved 0.00075 bandwidths in the first 12
-        iterations, and ParaC's curve there is close to Para's (5 of 5 seeds at 33.6-35.3).
+        ParaC's weights start random (``init_scale`` 0.1 unless ``policy_kwargs`` gives one), since
+        with W = 0 its centre gradient vanishes. But centres placed on the first batch's states
+        (``centres="batch"``, or ``"auto"`` on an unbounded box) do not exist while that batch is
+        collected, so it is collected with h = 0. Random initial weights put on them would make
+        that batch off-policy for the first update (the critic, the gradient and the
+        importance-sampled line search all take it as drawn from the new policy), and on the
+        clustered states of one batch their sum is large: on the quadcopter ParaC's 0.1 half-range
+        per weight gave a mean of up to 1.2 half-ranges at once, and one seed in five never
+        recovered (0.01 return). ParaC's centre gradient, zero while W = 0, is live from the second
+        iteration on, but it is proportional to W and so starts small: on the quadcopter the
+        centres moved 0.00075 bandwidths in the first 12 iterations, and ParaC's curve there is
+        close to Para's (5 of 5 seeds at 33.6-35.3).
         """
         super()._setup_model()
+        given = self.policy_kwargs.get("init_scale")
         if self.policy.centre_mode == "batch":
-            if self.init_scale:
+            if given:
                 raise ValueError(
-                    f"init_scale={self.init_scale} needs centres known before the first batch; with centres from the "
+                    f"init_scale={given} needs centres known before the first batch; with centres from the "
                     "first batch (centres='batch', or 'auto' on an unbounded observation box) that batch is collected "
-                    "with h = 0 and the weights start at 0: pass init_scale=None or 0, or grid/lhs/array centres"
+                    "with h = 0 and the weights start at 0: leave init_scale out or give 0, or grid/lhs/array centres"
                 )
             self.policy.weights = np.zeros_like(self.policy.weights)
 
+    def _policy_constructor_kwargs(self) -> dict[str, Any]:
+        """``policy_kwargs``, with ParaC's default ``init_scale`` when it adapts the centres and none is given."""
+        kwargs = dict(self.policy_kwargs)
+        if self.adapt_centres and kwargs.get("init_scale") is None:
+            kwargs["init_scale"] = ADAPTED_INIT_SCALE
+        return kwargs
+
     # ----------------------------------------------------------------- representation hooks
-    def _policy_options(self) -> dict[str, Any]:
-        init_scale = (0.1 if self.adapt_centres else 0.0) if self.init_scale is None else float(self.init_scale)
-        return {"n_centres": int(self.n_centres), "centres": self.centres, "init_scale": init_scale}
-
-    def _prepare_policy(self, batch: EpisodeBatch) -> None:
-        self.policy.initialize(batch.observations, self._rng)
-
-    def _state_gram(self, observations: np.ndarray, other: np.ndarray | None = None) -> np.ndarray:
-        return self.policy.state_gram(observations, other)
-
-    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray | None = None) -> np.ndarray:
+    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray) -> np.ndarray:
         """Φ Φᵀ: the compatible features of W are φ(s) ⊗ Σ⁻¹(a − h(s))."""
         phi = self.policy.features(observations)
         return phi @ phi.T
 
-    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray | None = None) -> np.ndarray:
+    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
         """Gram matrix of the compatible features J(s)ᵀ Σ^{-1/2}(a − h(s)) (whitened, as the loop's).
 
         The weights give (Φ Φᵀ) ∘ (Z Zᵀ); with adapted centres the features of C add
@@ -201,7 +275,7 @@ class ParametricActorCritic(BaseKernelActorCritic):
         The natural gradient needs no such choice: it is invariant to the parametrisation."""
         obs = batch.observations
         policy = self.policy
-        coefs = self._gaussian_coefficients(batch, weights)
+        coefs = self._score_coefficients(batch, weights)
         direction = ParametricDirection(policy.features(obs).T @ coefs)
         if self.adapt_centres:
             direction.centres = np.einsum("tk,jk,tjl->jl", coefs, policy.weights, policy.centre_gradient(obs))
@@ -225,9 +299,6 @@ class ParametricActorCritic(BaseKernelActorCritic):
             values = values + np.einsum("tjl,jl,jk->tk", policy.centre_gradient(observations), direction.centres, policy.weights)
         return values
 
-    def _direction_norm(self, direction: ParametricDirection) -> float:
-        return float(np.linalg.norm(direction.vector()))
-
     def _stepped_policy(self, direction: ParametricDirection, step: float) -> ParametricPolicy:
         policy = self.policy
         centres = policy.centres if direction.centres is None else policy.centres + step * direction.centres
@@ -242,35 +313,158 @@ class ParametricActorCritic(BaseKernelActorCritic):
         otherwise each candidate policy (moved centres included) is evaluated on the batch."""
         if direction.centres is None:
             return super()._candidate_log_ratios(batch, direction, steps)
-        obs, actions = batch.observations, batch.actions
-        current = self.policy.log_prob(obs, actions)
-        return np.stack([self._stepped_policy(direction, float(step)).log_prob(obs, actions) for step in steps]) - current
+        return self._log_ratios_by_evaluation(batch, direction, steps)
 
-    def _log_representation(self) -> None:
+    def _log_update(self, direction: ParametricDirection) -> None:
+        self.logger.record("train/grad_norm", float(np.linalg.norm(direction.vector())))
         self.logger.record("train/weight_norm", float(np.linalg.norm(self.policy.weights)))
 
 
 class NaturalActorCritic(ParametricActorCritic):
     """The paper's Nat: :class:`ParametricActorCritic` with ``natural=True`` by default (F⁻¹∇, §3.3).
 
-    :param policy: ``"ParametricPolicy"`` or the class
-    :param env: the environment
-    :param natural: take the natural gradient (the default here)
-    :param kwargs: the arguments of :class:`ParametricActorCritic`
+    The parameters are :class:`ParametricActorCritic`'s, with ``natural=True``.
     """
 
-    def __init__(self, policy: str | type[ParametricPolicy], env: GymEnv | str | None, natural: bool = True, **kwargs: Any) -> None:
-        super().__init__(policy, env, natural=natural, **kwargs)
+    def __init__(
+        self,
+        policy: str | type[ParametricPolicy],
+        env: GymEnv | str | None,
+        gamma: float = 0.99,
+        n_episodes: int = 10,
+        step_size: str | float | Schedule = "importance",
+        n_step_candidates: int = 50,
+        line_search_episodes: int = 1,
+        line_search_deterministic: bool = True,
+        min_ess_fraction: float = 0.3,
+        sigma_mode: str = "decay",
+        sigma_schedule: float | str | Schedule | None = None,
+        sigma_decay: float = 0.93,
+        sigma_min: float = 0.02,
+        sigma_lr: float = 0.1,
+        baseline: str = "kernel",
+        critic: str = "ridge",
+        critic_ridge: float = 0.1,
+        critic_max_centres: int = 200,
+        gradient: str = "vanilla",
+        bootstrap_truncated: bool = True,
+        natural: bool = True,
+        fisher_ridge: float = 1e-2,
+        adapt_centres: bool = False,
+        n_threads: int | None = 1,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        seed: int | None = None,
+        verbose: int = 0,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
+    ) -> None:
+        super().__init__(
+            policy,
+            env,
+            gamma=gamma,
+            n_episodes=n_episodes,
+            step_size=step_size,
+            n_step_candidates=n_step_candidates,
+            line_search_episodes=line_search_episodes,
+            line_search_deterministic=line_search_deterministic,
+            min_ess_fraction=min_ess_fraction,
+            sigma_mode=sigma_mode,
+            sigma_schedule=sigma_schedule,
+            sigma_decay=sigma_decay,
+            sigma_min=sigma_min,
+            sigma_lr=sigma_lr,
+            baseline=baseline,
+            critic=critic,
+            critic_ridge=critic_ridge,
+            critic_max_centres=critic_max_centres,
+            gradient=gradient,
+            bootstrap_truncated=bootstrap_truncated,
+            natural=natural,
+            fisher_ridge=fisher_ridge,
+            adapt_centres=adapt_centres,
+            n_threads=n_threads,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            seed=seed,
+            verbose=verbose,
+            device=device,
+            _init_setup_model=_init_setup_model,
+        )
 
 
 class ParametricCentresActorCritic(ParametricActorCritic):
     """The paper's ParaC: :class:`ParametricActorCritic` with ``adapt_centres=True`` by default (§3.1).
 
-    :param policy: ``"ParametricPolicy"`` or the class
-    :param env: the environment
-    :param adapt_centres: move the centres by their gradient too (the default here)
-    :param kwargs: the arguments of :class:`ParametricActorCritic`
+    The parameters are :class:`ParametricActorCritic`'s, with ``adapt_centres=True``.
     """
 
-    def __init__(self, policy: str | type[ParametricPolicy], env: GymEnv | str | None, adapt_centres: bool = True, **kwargs: Any) -> None:
-        super().__init__(policy, env, adapt_centres=adapt_centres, **kwargs)
+    def __init__(
+        self,
+        policy: str | type[ParametricPolicy],
+        env: GymEnv | str | None,
+        gamma: float = 0.99,
+        n_episodes: int = 10,
+        step_size: str | float | Schedule = "importance",
+        n_step_candidates: int = 50,
+        line_search_episodes: int = 1,
+        line_search_deterministic: bool = True,
+        min_ess_fraction: float = 0.3,
+        sigma_mode: str = "decay",
+        sigma_schedule: float | str | Schedule | None = None,
+        sigma_decay: float = 0.93,
+        sigma_min: float = 0.02,
+        sigma_lr: float = 0.1,
+        baseline: str = "kernel",
+        critic: str = "ridge",
+        critic_ridge: float = 0.1,
+        critic_max_centres: int = 200,
+        gradient: str = "vanilla",
+        bootstrap_truncated: bool = True,
+        natural: bool = False,
+        fisher_ridge: float = 1e-2,
+        adapt_centres: bool = True,
+        n_threads: int | None = 1,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        seed: int | None = None,
+        verbose: int = 0,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
+    ) -> None:
+        super().__init__(
+            policy,
+            env,
+            gamma=gamma,
+            n_episodes=n_episodes,
+            step_size=step_size,
+            n_step_candidates=n_step_candidates,
+            line_search_episodes=line_search_episodes,
+            line_search_deterministic=line_search_deterministic,
+            min_ess_fraction=min_ess_fraction,
+            sigma_mode=sigma_mode,
+            sigma_schedule=sigma_schedule,
+            sigma_decay=sigma_decay,
+            sigma_min=sigma_min,
+            sigma_lr=sigma_lr,
+            baseline=baseline,
+            critic=critic,
+            critic_ridge=critic_ridge,
+            critic_max_centres=critic_max_centres,
+            gradient=gradient,
+            bootstrap_truncated=bootstrap_truncated,
+            natural=natural,
+            fisher_ridge=fisher_ridge,
+            adapt_centres=adapt_centres,
+            n_threads=n_threads,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            seed=seed,
+            verbose=verbose,
+            device=device,
+            _init_setup_model=_init_setup_model,
+        )

@@ -24,6 +24,7 @@ from gymnasium import spaces
 
 from sb3_rkhs.common.bandwidth import StateBandwidthMixin
 from sb3_rkhs.common.policies import BaseGaussianPolicy
+from sb3_rkhs.common.validation import check_int, check_real
 from sb3_rkhs.kernels import ScalarKernel, validate_bandwidth
 
 CENTRE_MODES = ("auto", "grid", "lhs", "batch")
@@ -81,7 +82,8 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
     :param n_centres: number n of centres (the parametric budget)
     :param centres: centre placement, see the module docstring
     :param init_scale: the initial weights are N(0, (init_scale · half-range)²) per action
-        dimension, drawn from the seed (0: h = 0)
+        dimension, drawn from the seed (0 or None: h = 0; ParaC's algorithm gives 0.1 when it is
+        left out, since its centre gradient vanishes at W = 0)
     :param kernel: scalar kernel κ: ``"rbf"`` (``"gaussian"``), ``"laplacian"`` or ``"matern32"``
     :param bandwidth: κ's bandwidth: a positive float, a per-dimension array, ``"range"`` or ``"auto"``
     :param bandwidth_scale: multiplies the ``"range"`` and ``"auto"`` bandwidths
@@ -95,7 +97,7 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
         action_space: spaces.Box,
         n_centres: int = 100,
         centres: str | np.ndarray = "auto",
-        init_scale: float = 0.0,
+        init_scale: float | None = 0.0,
         kernel: str = "rbf",
         bandwidth: float | np.ndarray | str = "range",
         bandwidth_scale: float = 1.0,
@@ -104,10 +106,10 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
     ) -> None:
         super().__init__(observation_space, action_space, sigma_init=sigma_init, seed=seed)
         self._init_bandwidth_options(kernel, bandwidth, bandwidth_scale)
-        if isinstance(n_centres, bool) or not isinstance(n_centres, (int, np.integer)) or n_centres < 1:
-            raise ValueError(f"n_centres must be an integer >= 1, got {n_centres!r}")
-        if not (np.isfinite(init_scale) and init_scale >= 0):
-            raise ValueError(f"init_scale must be a finite fraction >= 0 of the action half-range, got {init_scale}")
+        check_int("n_centres", n_centres, 1)
+        init_scale = 0.0 if init_scale is None else check_real(
+            "init_scale", init_scale, 0.0, expected="a finite fraction >= 0 of the action half-range"
+        )
         low = observation_space.low.astype(np.float64)
         high = observation_space.high.astype(np.float64)
         bounded = bool(np.all(np.isfinite(low) & np.isfinite(high) & (high > low)))
@@ -149,7 +151,7 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
         :param observations: (N, d) states of the first batch
         :param rng: the algorithm's generator (None: the policy's own)
         """
-        super().initialize(observations)
+        super().initialize(observations, rng)
         if self.centres is None:
             rng = self.rng if rng is None else rng
             distinct = np.unique(observations, axis=0)
@@ -201,12 +203,7 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
 
     def with_parameters(self, weights: np.ndarray, centres: np.ndarray) -> "ParametricPolicy":
         """A copy of this policy with other weights and centres (σ and kernel shared by value)."""
-        clone = object.__new__(type(self))
-        clone.__dict__.update(self.__dict__)
-        clone.log_sigma = self.log_sigma.copy()
-        clone.weights = np.array(weights, dtype=np.float64)
-        clone.centres = np.array(centres, dtype=np.float64)
-        return clone
+        return self._copy_with(weights=np.array(weights, dtype=np.float64), centres=np.array(centres, dtype=np.float64))
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:

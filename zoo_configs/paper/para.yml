@@ -1,5 +1,5 @@
 # ParametricActorCritic (the paper's Para: fixed centres, Euclidean gradient in W) for rl-baselines3-zoo:
-#   python -m sb3_rkhs.zoo train --algo para --env rkhs/Toy-v0 -conf zoo_configs/para.yml -tb runs/
+#   python -m sb3_rkhs.zoo train --algo para --env rkhs/Toy-v0 -conf zoo_configs/paper/para.yml -tb runs/
 #
 # Fairness with rkhs_ac.yml, as in the paper (§4): the same kernel (policy_kwargs: RBF, a tenth of
 # each state range), the same centre budget (n_centres here = max_centres there: 20 Toy, 50 MountainCar,
@@ -20,14 +20,12 @@
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'ParametricPolicy'
-  n_centres: 20
   gamma: 0.99
   n_episodes: 10
   step_size: 'importance'
   n_step_candidates: 50
-  sigma_init: 0.5
   sigma_decay: 0.93
-  policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
+  policy_kwargs: "dict(n_centres=20, sigma_init=0.5, kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/MountainCar-v0 measured (results/paper/mountaincar/para): seeds 0-9; 200k env steps,
 # deterministic evaluation on 1000 episodes every 10k steps: final returns 18.44, 1.86, 19.38,
@@ -36,17 +34,15 @@ rkhs/Toy-v0:
 # 160k, 17.5 at 200k.
 rkhs/MountainCar-v0:
   policy: 'ParametricPolicy'
-  n_centres: 50
   n_timesteps: 200000
   gamma: 0.99
   n_episodes: 20
   step_size: importance
   min_ess_fraction: 0.45
-  sigma_init: 2.0
   sigma_decay: 0.99
   bootstrap_truncated: false
   n_step_candidates: 50
-  policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
+  policy_kwargs: "dict(n_centres=50, sigma_init=2.0, kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/para): seeds 0-2; 100k env steps,
 # deterministic evaluation on 20 episodes every 10k steps: final returns 192.49, 186.71, 206.08
@@ -54,16 +50,14 @@ rkhs/MountainCar-v0:
 # at 12k, 143.1 at 36k, 160.4 at 48k, 185.3 at 72k, 183.1 at 84k, 192.5 at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
-  n_centres: 100
   n_timesteps: 1000000
   gamma: 0.99
   n_episodes: 10
   step_size: importance
   min_ess_fraction: 0.45
-  sigma_init: 1.0
   sigma_decay: 0.99
   n_step_candidates: 50
-  policy_kwargs: "dict(kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
+  policy_kwargs: "dict(n_centres=100, sigma_init=1.0, kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
 # rkhs/Quadcopter-v0 measured (results/paper/quadcopter/para): seeds 0-4; 30k env steps,
 # deterministic evaluation on 10 episodes every 3k steps: final returns 33.59, 34.75, 33.99, 34.39,
@@ -71,7 +65,6 @@ rkhs/PendulumSwingup-v0:
 # 15k, 32.8 at 18k, 33.9 at 24k, 34.4 at 30k.
 rkhs/Quadcopter-v0:
   policy: 'ParametricPolicy'
-  n_centres: 100
   # Fixed centres on the first batch's states: spread over the 13-D observation box (±50 m) with
   # 1 m bandwidths, almost none lies near the flown path (measured: Para ended at 0.06-0.6 on 4
   # seeds). The RKHS methods also take their centres from visited states.
@@ -81,7 +74,6 @@ rkhs/Quadcopter-v0:
   n_episodes: 10
   step_size: importance
   min_ess_fraction: 0.6
-  sigma_init: 0.5
   sigma_decay: 0.97
   n_step_candidates: 50
-  policy_kwargs: "dict(bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"
+  policy_kwargs: "dict(n_centres=100, sigma_init=0.5, bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"

@@ -1,0 +1,103 @@
+"""The loop's layer for Gaussian policies N(c + h(s), diag σ²), whatever represents the mean h.
+
+Every Gaussian controller (the RKHS mean of RKHSActorCritic, the kernel networks of Para, Nat and
+ParaC) shares how the compatible critic, the gradient coefficients, the step unit, the
+importance-sampling log-ratios and the σ update follow from the Gaussian form; a subclass says
+only how h is represented and moved (:meth:`~GaussianKernelActorCritic._gradient_direction`,
+``_direction_values``, ``_stepped_policy``, ``_apply_step``).
+"""
+
+from abc import abstractmethod
+from typing import Any
+
+import numpy as np
+
+from sb3_rkhs.common.base import BaseKernelActorCritic
+from sb3_rkhs.common.critic import CriticFit, compatible_gram
+from sb3_rkhs.common.policies import BaseGaussianPolicy
+from sb3_rkhs.common.rollout import EpisodeBatch
+from sb3_rkhs.common.schedules import log_sigma_gradient
+
+#: ``sigma_mode="gradient"`` caps σ at this many action half-ranges (wider noise is clipped by the box anyway)
+SIGMA_MAX_FRACTION = 2.0
+
+
+class GaussianKernelActorCritic(BaseKernelActorCritic):
+    """The compatible actor-critic loop specialised to Gaussian policies N(c + h(s), diag σ²).
+
+    - compatible critic: the Gram matrix of the features K(s, ·) Σ^{-1/2}(a − h(s)), built from the
+      standardised noise (see :mod:`sb3_rkhs.common.critic`);
+    - gradient coefficients: Â_t Σ⁻¹(a_t − h(s_t))/N (vanilla, paper eq. 12) or β_t Σ^{-1/2}(a_t − h(s_t))
+      (natural: the critic's weights);
+    - step unit: one action half-range of the largest change of the mean over the batch's states;
+    - importance-sampling log-ratios: the mean moves linearly along a direction, so one evaluation
+      of the direction on the batch serves every candidate step;
+    - σ: decayed, scheduled, or moved by a likelihood-ratio step on log σ (``sigma_mode``).
+
+    The parameters are those of :class:`~sb3_rkhs.common.base.BaseKernelActorCritic`.
+    """
+
+    policy: BaseGaussianPolicy
+
+    # ----------------------------------------------------------------- representation of the mean
+    @abstractmethod
+    def _direction_values(self, direction: Any, observations: np.ndarray) -> np.ndarray:
+        """(N, m) change of the policy mean per unit step along ``direction``."""
+
+    def _action_correlation(self) -> np.ndarray | None:
+        """The (m, m) matrix B of the compatible kernel's action factor (None: identity)."""
+        return None
+
+    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray) -> np.ndarray:
+        """The state factor of the compatible kernel: κ(S, S) for an RKHS mean (Φ Φᵀ for a parametric one).
+
+        :param observations: the batch's states
+        :param state_gram: κ(S, S) on them
+        """
+        return state_gram
+
+    # ----------------------------------------------------------------- the loop's hooks
+    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
+        """Gram matrix of the compatible kernel on the batch, from the standardised noise (a − mean)/σ."""
+        noise = self.policy.standardized_noise(batch.observations, batch.actions)
+        state_factor = self._compatible_state_gram(batch.observations, state_gram)
+        return compatible_gram(state_factor, noise, self._action_correlation())
+
+    def _score_coefficients(self, batch: EpisodeBatch, weights: np.ndarray) -> np.ndarray:
+        """(N, m) per-step coefficients of the direction: weights_t Σ⁻¹(a_t − h(s_t)) (vanilla), or
+        weights_t (a_t − h(s_t))/σ, the critic's compatible features (natural gradient)."""
+        obs, actions = batch.observations, batch.actions
+        if self.gradient == "natural":
+            return weights[:, None] * self.policy.standardized_noise(obs, actions)
+        return weights[:, None] * self.policy.score(obs, actions)
+
+    def _step_scale(self, direction: Any, batch: EpisodeBatch) -> float:
+        """Largest change of the mean over the batch's states per unit step, in action half-ranges."""
+        deltas = self._direction_values(direction, batch.observations)
+        return float(np.max(np.abs(deltas) / self.policy.action_half_range)) if deltas.size else 0.0
+
+    def _candidate_log_ratios(self, batch: EpisodeBatch, direction: Any, steps: np.ndarray) -> np.ndarray:
+        """(K, N) log-ratios of the stepped policies: the mean moves linearly along the direction, so
+        all candidates come from one evaluation of it on the batch."""
+        policy = self.policy
+        means = policy.mean(batch.observations)
+        deltas = self._direction_values(direction, batch.observations)
+        current = policy.log_prob_from_mean(means, batch.actions)
+        candidates = policy.log_prob_from_mean(means[None] + steps[:, None, None] * deltas[None], batch.actions)
+        return candidates - current[None]
+
+    def _update_exploration(self, batch: EpisodeBatch, fit: CriticFit) -> None:
+        """σ ← decay, schedule, or a likelihood-ratio step on log σ; floored at ``sigma_min``."""
+        policy = self.policy
+        half = policy.action_half_range
+        if self.sigma_mode == "decay":
+            sigma = policy.sigma * self.sigma_decay
+        elif self.sigma_mode == "schedule":
+            assert self.sigma_schedule_fn is not None
+            sigma = self.sigma_schedule_fn(self._current_progress_remaining) * half
+        else:
+            noise = policy.standardized_noise(batch.observations, batch.actions)
+            sigma = np.exp(policy.log_sigma + self.sigma_lr * log_sigma_gradient(noise, fit.advantages))
+            sigma = np.minimum(sigma, SIGMA_MAX_FRACTION * half)
+        policy.sigma = np.maximum(sigma, self.sigma_min * half)
+        self.logger.record("train/sigma", float(np.mean(policy.sigma / half)))

@@ -1,0 +1,89 @@
+"""Argument checks shared by the constructors and the numerical routines.
+
+Each check raises a ValueError that names the argument, what was expected and what was given, and
+returns the value in its canonical type, so callers validate and convert in one line.
+"""
+
+import numbers
+from typing import Any
+
+import numpy as np
+
+
+def check_int(name: str, value: Any, minimum: int) -> int:
+    """``value`` as an int, or a ValueError unless it is an integer ≥ ``minimum`` (bools are refused).
+
+    :param name: the argument's name, for the message
+    :param value: the value to check
+    :param minimum: the smallest accepted value
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def check_choice(name: str, value: Any, allowed: tuple[str, ...]) -> str:
+    """``value``, or a ValueError unless it is one of ``allowed``.
+
+    :param name: the argument's name
+    :param value: the value to check
+    :param allowed: the accepted values
+    """
+    if not isinstance(value, str) or value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+    return value
+
+
+def check_real(
+    name: str,
+    value: Any,
+    low: float = -np.inf,
+    high: float = np.inf,
+    low_open: bool = False,
+    high_open: bool = False,
+    expected: str | None = None,
+) -> float:
+    """``value`` as a float, or a ValueError unless it is a finite real number in the interval.
+
+    :param name: the argument's name
+    :param value: the value to check (bools are refused)
+    :param low: lower bound of the interval
+    :param high: upper bound of the interval
+    :param low_open: exclude ``low``
+    :param high_open: exclude ``high``
+    :param expected: what the message says is expected (default: "in [low, high]" with the bounds' brackets)
+    """
+    ok = isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)) and bool(np.isfinite(value))
+    if ok:
+        number = float(value)
+        ok = (number > low if low_open else number >= low) and (number < high if high_open else number <= high)
+    if not ok:
+        if expected is None:
+            expected = f"in {'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+        raise ValueError(f"{name} must be {expected}, got {value!r}")
+    return float(value)
+
+
+def check_positive(name: str, value: Any, expected: str = "positive and finite") -> float:
+    """``value`` as a float, or a ValueError unless it is a finite real number > 0.
+
+    :param name: the argument's name
+    :param value: the value to check
+    :param expected: what the message says is expected
+    """
+    return check_real(name, value, 0.0, np.inf, low_open=True, expected=expected)
+
+
+def check_matrix(value: Any, name: str, shape: str) -> np.ndarray:
+    """``value`` as a float64 array, or a ValueError unless it is 2-D and finite.
+
+    :param value: array-like
+    :param name: the argument's name
+    :param shape: the expected shape as the message gives it, e.g. ``"(n_samples, n_features)"``
+    """
+    array = np.asarray(value, dtype=np.float64)
+    if array.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D array of shape {shape}, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must contain only finite values")
+    return array
