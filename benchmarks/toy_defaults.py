@@ -1,26 +1,29 @@
-"""Issue benchmark: RKHSActorCritic with the constructor's defaults on rkhs/Toy-v0.
+"""RKHSActorCritic with the constructor's defaults on rkhs/Toy-v0, over several seeds.
 
-Trains over several seeds with no hyperparameter passed (only the env and the seed), evaluates the
-deterministic policy between updates, and prints per seed and as the median: env steps to reach 95%
-of the undiscounted optimum (every training step counted), the final undiscounted and discounted
+A thin caller of the sweep runner (``sb3_rkhs.experiments``): the runs are the ``defaults`` config
+set (no hyperparameter passed, only the env and the seed), evaluated with the deterministic policy
+every ``--eval-every`` env steps on ``--eval-episodes`` episodes of their own (the ``per_seed``
+evaluation-seed convention). Prints per seed and as the median: env steps to reach the target
+share of the optimum (every training step counted), the final undiscounted and discounted
 returns, and the training wall seconds.
 
     python benchmarks/toy_defaults.py --seeds 5 --timesteps 10000
 """
 
 import argparse
-import os
-import sys
+from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(__file__))
-from curves import CurveCallback  # noqa: E402
-
-from envs import REFERENCE_OPTIMA  # noqa: E402
-from sb3_rkhs import RKHSActorCritic  # noqa: E402
+from envs import REFERENCE_OPTIMA
+from sb3_rkhs.experiments import env_grid, run_sweep
+from sb3_rkhs.experiments.configs import default_config_dir
+from sb3_rkhs.experiments.report import read_run
 
 ENV = "rkhs/Toy-v0"
+
+#: Toy's optimum from a coarser grid DP, 16.96: a slightly stricter target than the fine-grid DP's 16.90
+COARSE_OPTIMUM = 16.96
 
 
 def main() -> None:
@@ -30,34 +33,33 @@ def main() -> None:
     parser.add_argument("--eval-every", type=int, default=200, help="env steps between evaluations")
     parser.add_argument("--eval-episodes", type=int, default=20)
     parser.add_argument("--target", type=float, default=0.95, help="fraction of the optimum")
-    parser.add_argument(
-        "--optimum", type=float, default=16.96,
-        help="the optimum the target is a fraction of: SPEC's 16.96 by default, stricter than the DP's 16.90",
-    )
+    parser.add_argument("--optimum", type=float, default=COARSE_OPTIMUM, help="the optimum the target is a fraction of")
+    parser.add_argument("--results", type=Path, default=Path("results/benchmarks/toy_defaults"))
+    parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: one per core)")
     args = parser.parse_args()
 
-    optimum = args.optimum
-    threshold = args.target * optimum
-    dp = REFERENCE_OPTIMA[ENV]
+    jobs = env_grid(
+        [ENV], [("rkhs_ac", "defaults")], args.seeds, default_config_dir(), timesteps=args.timesteps,
+        eval_every=args.eval_every, eval_episodes=args.eval_episodes, eval_seeding="per_seed",
+    )
+    run_sweep(jobs, args.results, workers=args.workers, log=lambda line: None)
+    runs = [read_run(job.csv_path(args.results)) for job in jobs]
+
+    optimum, threshold, dp = args.optimum, args.target * args.optimum, REFERENCE_OPTIMA[ENV]
     print(f"{ENV}: RKHSActorCritic defaults, {args.seeds} seeds, {args.timesteps} env steps each")
-    print(f"optimum {optimum} (DP: {dp['undiscounted']} undiscounted, {dp['discounted']} discounted); target {threshold:.2f}\n")
+    print(f"optimum {optimum} (fine-grid DP: {dp['undiscounted']} undiscounted, {dp['discounted']} discounted); target {threshold:.2f}\n")
     print(f"{'seed':>4} {'steps to ' + format(args.target, '.0%'):>13} {'final undisc.':>14} {'final disc.':>12} {'% opt':>7} {'seconds':>8}")
     rows = []
-    for seed in range(args.seeds):
-        callback = CurveCallback(ENV, args.eval_every, args.eval_episodes, gamma=0.99, seed=10_000 + seed)
-        model = RKHSActorCritic("RKHSPolicy", ENV, seed=seed)
-        model.learn(args.timesteps, callback=callback)
-        curve = callback.curve
+    for run in runs:
+        curve = run.curve
         reached = curve.steps_to(threshold)
-        rows.append((reached if reached is not None else np.inf, curve.undiscounted[-1], curve.discounted[-1], curve.seconds[-1]))
+        rows.append((np.inf if reached is None else reached, curve.undiscounted[-1], curve.discounted[-1], curve.seconds[-1]))
         print(
-            f"{seed:>4} {str(reached) if reached is not None else 'not reached':>13} {curve.undiscounted[-1]:>14.2f} "
+            f"{run.seed:>4} {str(reached) if reached is not None else 'not reached':>13} {curve.undiscounted[-1]:>14.2f} "
             f"{curve.discounted[-1]:>12.2f} {curve.undiscounted[-1] / optimum:>7.1%} {curve.seconds[-1]:>8.1f}"
         )
     med = np.median(np.array(rows), axis=0)
-    print(
-        f"{'med':>4} {med[0]:>13.0f} {med[1]:>14.2f} {med[2]:>12.2f} {med[1] / optimum:>7.1%} {med[3]:>8.1f}"
-    )
+    print(f"{'med':>4} {med[0]:>13.0f} {med[1]:>14.2f} {med[2]:>12.2f} {med[1] / optimum:>7.1%} {med[3]:>8.1f}")
     verdict = "PASS" if med[0] <= args.timesteps else "FAIL"
     print(f"\nmedian steps to {args.target:.0%} of optimum: {med[0]:.0f} (target <= {args.timesteps}): {verdict}")
 

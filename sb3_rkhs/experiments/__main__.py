@@ -28,9 +28,13 @@ from sb3_rkhs.experiments.configs import (
     CONTROLLERS,
     ENVS,
     default_config_dir,
+    load_entries,
     resolve_algos,
     resolve_env,
+    run_label,
+    set_folder,
 )
+from sb3_rkhs.experiments.comments import curve_comments
 from sb3_rkhs.experiments.grid import EVAL_SEEDINGS, Job, budget_grid, env_grid
 
 #: the continuous-control suite that ``suite`` runs by default: standard Gymnasium and MuJoCo tasks and the paper's own
@@ -111,6 +115,14 @@ def build_parser() -> argparse.ArgumentParser:
     _add_sweep_options(suite, ("rkhs_ac:defaults", "rkhs_ac", "ppo:defaults", "ppo"), DEFAULT_SETS["suite"], seeds=3)
     report = commands.add_parser("report", help="figures and the markdown table from a results folder")
     report.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
+    comments = commands.add_parser("comments", help="the measured-curve comment of each config entry, from a results folder")
+    comments.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
+    comments.add_argument("--set", dest="config_set", choices=[s for s in CONFIG_SETS if s != "defaults"], default="zoo",
+                          help="the config set whose entries the runs trained (default zoo)")
+    comments.add_argument("--algos", type=_names, default=["rkhs_ac"], help="comma-separated algorithm keys (default rkhs_ac)")
+    comments.add_argument("--envs", type=_names, default=None, help="comma-separated envs (default: every entry of each file)")
+    comments.add_argument("--configs", type=Path, default=None, help="config folder (default the package's zoo_configs)")
+    comments.add_argument("--write", action="store_true", help="write the blocks into the set's YAML files")
     return parser
 
 
@@ -121,6 +133,19 @@ def _describe(jobs: list[Job]) -> None:
     for (label, env_id, budget), job in seen.items():
         centres = "" if budget is None else f", {CENTRE_PARAMETER[job.algo]}={budget}"
         print(f"  {label} on {env_id}{centres}: {job.timesteps:,} env steps, eval every {job.eval_every:,}; config {job.source}")
+
+
+def _comments(args: argparse.Namespace) -> None:
+    """Print (and with ``--write`` write) the measured-curve comments of each algorithm's entries."""
+    config_dir = args.configs if args.configs is not None else default_config_dir()
+    folder = set_folder(config_dir, args.config_set)
+    assert folder is not None
+    for algo in args.algos:
+        config_file = folder / f"{algo}.yml"
+        env_ids = [resolve_env(name) for name in args.envs] if args.envs else list(load_entries(config_file))
+        print(f"## {algo} ({config_file})")
+        print(curve_comments(args.results, config_file, run_label(algo, args.config_set), env_ids, args.write))
+        print()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -134,6 +159,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "report":
             print(write_report(args.results))
+            return 0
+        if args.command == "comments":
+            _comments(args)
             return 0
         algos, skipped = resolve_algos(args.algos, DEFAULT_SETS[args.command])
         for message in skipped:

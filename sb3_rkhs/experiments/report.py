@@ -245,8 +245,14 @@ def noise_note(rows: list[Summary]) -> str:
     return f"Beyond noise: {best.algo} leads {second.algo}, the second best by IQM; their 95% CIs do not overlap ({span})."
 
 
-def _algo_order(algos: set[str]) -> list[str]:
-    return [a for a in ALL_ALGOS if a in algos] + sorted(algos - set(ALL_ALGOS))
+def _algo_order(labels: set[str]) -> list[str]:
+    """Labels in the order of :data:`~sb3_rkhs.experiments.configs.ALL_ALGOS` (each algorithm's zoo
+    label, then its other sets'), then any others."""
+    def rank(label: str) -> tuple[int, str]:
+        algo = label.split("-", 1)[0]
+        return (ALL_ALGOS.index(algo) if algo in ALL_ALGOS else len(ALL_ALGOS), label)
+
+    return sorted(labels, key=rank)
 
 
 def aggregate(xs: list[list[float]], ys: list[list[float]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -343,6 +349,38 @@ def plot_budget(env_id: str, by_algo: dict[str, dict[int, list[Run]]], optimum: 
     plt.close(fig)
 
 
+def budget_table(by_algo: dict[str, dict[int, list[Run]]]) -> str:
+    """The markdown table of the final undiscounted return (mean ± s.e. and the number of seeds) of
+    each controller at each centre budget (paper Figure 5).
+
+    :param by_algo: per controller, runs per budget
+    """
+    budgets = sorted({b for per in by_algo.values() for b in per})
+    lines = ["| controller | " + " | ".join(f"{b} centres" for b in budgets) + " |", "|---|" + "---:|" * len(budgets)]
+    for algo in _algo_order(set(by_algo)):
+        cells = []
+        for b in budgets:
+            rs = by_algo[algo].get(b, [])
+            cells.append(f"{_pm(mean_se([r.curve.undiscounted[-1] for r in rs]))} ({len(rs)})" if rs else "—")
+        lines.append(f"| {algo} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def group_runs(runs: list[Run]) -> tuple[dict[str, dict[str, list[Run]]], dict[str, dict[str, dict[int, list[Run]]]]]:
+    """The runs per env and label (env grids), and per env, label and centre budget (budget sweeps).
+
+    :param runs: finished runs (see :func:`load_runs`)
+    """
+    grids: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
+    budgets: dict[str, dict[str, dict[int, list[Run]]]] = defaultdict(lambda: defaultdict(lambda: defaultdict(list)))
+    for run in runs:
+        if run.budget is None:
+            grids[run.env_id][run.algo].append(run)
+        else:
+            budgets[run.env_id][run.algo][run.budget].append(run)
+    return grids, budgets
+
+
 def _seed_text(runs: list[Run]) -> str:
     seeds = sorted({r.seed for r in runs})
     return f"{seeds[0]}–{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 1 else ", ".join(map(str, seeds))
@@ -365,13 +403,7 @@ def write_report(results: Path) -> str:
     runs = load_runs(results)
     if not runs:
         raise ValueError(f"no finished runs (seed_*.csv) under {results}")
-    paper: dict[str, dict[str, list[Run]]] = defaultdict(lambda: defaultdict(list))
-    budget: dict[str, dict[str, dict[int, list[Run]]]] = defaultdict(lambda: defaultdict(lambda: defaultdict(list)))
-    for run in runs:
-        if run.budget is None:
-            paper[run.env_id][run.algo].append(run)
-        else:
-            budget[run.env_id][run.algo][run.budget].append(run)
+    paper, budget = group_runs(runs)
 
     lines = [
         "# Results",
@@ -414,7 +446,6 @@ def write_report(results: Path) -> str:
         optimum = REFERENCE_OPTIMA.get(env_id, {}).get("undiscounted")
         figure = Path("figures") / f"budget_{short_name(env_id)}.png"
         plot_budget(env_id, by_algo, optimum, results / figure)
-        budgets = sorted({b for per in by_algo.values() for b in per})
         env_runs = [r for per in by_algo.values() for rs in per.values() for r in rs]
         lines += [
             "",
@@ -425,15 +456,8 @@ def write_report(results: Path) -> str:
             "",
             f"![{env_id} centre budget]({figure.as_posix()})",
             "",
-            "| controller | " + " | ".join(f"{b} centres" for b in budgets) + " |",
-            "|---|" + "---:|" * len(budgets),
+            budget_table(by_algo),
         ]
-        for algo in _algo_order(set(by_algo)):
-            cells = []
-            for b in budgets:
-                rs = by_algo[algo].get(b, [])
-                cells.append(f"{_pm(mean_se([r.curve.undiscounted[-1] for r in rs]))} ({len(rs)})" if rs else "—")
-            lines.append(f"| {algo} | " + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
     with atomic_open(results / "report.md") as f:
         f.write(text)

@@ -1,26 +1,24 @@
-"""Print the measured-curve comment of each zoo config entry from a sweep's results.
+"""The measured-curve comment of each config entry, written from a sweep's results.
 
-Every entry of ``zoo_configs/*.yml`` carries a comment with the learning curve it produced. This
-script writes that comment from the tidy CSVs and status JSONs of a sweep (the runner's results
-folder), so the figures in the YAML are the measured ones: seeds, env steps, evaluation episodes,
-the per-seed final undiscounted returns, their median as a share of the DP optimum
+Every entry of the YAML configs carries a comment with the learning curve it produced. This module
+writes that comment from the tidy CSVs and status JSONs of a sweep (the runner's results folder),
+so the figures in the YAML are the measured ones: seeds, env steps, evaluation episodes, the
+per-seed final undiscounted returns, their median as a share of the DP optimum
 (``envs.REFERENCE_OPTIMA``) and the median curve at a few points.
 
-    python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1
-    python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
+    python -m sb3_rkhs.experiments comments --results results/paper --set paper --algos para,nat,parac,rkhs1
+    python -m sb3_rkhs.experiments comments --results results/paper --set paper --algos para,nat,parac,rkhs1 --write
 
-``--write`` puts each block right above its entry in ``zoo_configs/<algo>.yml``, replacing the block
+``--write`` puts each block right above its entry in the set's ``<algo>.yml``, replacing the block
 that a previous ``--write`` put there (it starts with ``# <env id> measured:`` and runs to the
 entry); other comments are kept.
 """
 
-import argparse
 from pathlib import Path
 
 import numpy as np
 
 from envs import REFERENCE_OPTIMA
-from sb3_rkhs.experiments.configs import ENVS
 from sb3_rkhs.experiments.report import read_run
 from sb3_rkhs.experiments.runner import read_status
 
@@ -106,29 +104,27 @@ def write_blocks(path: Path, blocks: dict[str, str]) -> None:
     path.write_text("\n".join(out) + "\n")
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--results", default="results/paper")
-    parser.add_argument("--algos", default="rkhs_ac,para,nat,parac,rkhs1")
-    parser.add_argument("--envs", default=",".join(ENVS))
-    parser.add_argument("--configs", default=str(Path(__file__).resolve().parent.parent / "zoo_configs"))
-    parser.add_argument("--write", action="store_true", help="write the blocks into the algorithms' YAML files")
-    args = parser.parse_args()
-    for algo in args.algos.split(","):
-        print(f"## {algo}")
-        blocks = {}
-        for short in args.envs.split(","):
-            env_id = ENVS[short]
-            runs = read_runs(Path(args.results) / short / algo)
-            if runs:
-                blocks[env_id] = comment(env_id, runs, f"{args.results}/{short}/{algo}")
-            else:
-                blocks[env_id] = f"# {env_id} measured: no finished run in {args.results}/{short}/{algo}"
-            print(blocks[env_id])
-        if args.write:
-            write_blocks(Path(args.configs) / f"{algo}.yml", blocks)
-        print()
+def curve_comments(results: Path, config_file: Path, label: str, env_ids: list[str], write: bool) -> str:
+    """The comment blocks of one algorithm's entries, from ``results/<env>/<label>/``; with ``write``
+    they go into ``config_file`` too.
 
+    :param results: the sweep's results folder
+    :param config_file: the algorithm's YAML file in its config set
+    :param label: the runs' label (the algorithm and its config set, see :func:`~sb3_rkhs.experiments.configs.run_label`)
+    :param env_ids: the entries' env ids
+    :param write: write the blocks into ``config_file``
+    :return: the blocks, one after the other
+    """
+    from sb3_rkhs.experiments.configs import short_name
 
-if __name__ == "__main__":
-    main()
+    blocks = {}
+    for env_id in env_ids:
+        folder = Path(results) / short_name(env_id) / label
+        runs = read_runs(folder)
+        if runs:
+            blocks[env_id] = comment(env_id, runs, str(folder))
+        else:
+            blocks[env_id] = f"# {env_id} measured: no finished run in {folder}"
+    if write:
+        write_blocks(config_file, blocks)
+    return "\n".join(blocks.values())

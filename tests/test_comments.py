@@ -1,14 +1,11 @@
-"""benchmarks/config_curves.py: the measured-curve comments written into the zoo YAMLs."""
+"""The measured-curve comments written into the config YAMLs (sb3_rkhs.experiments.comments)."""
 
 import json
-import sys
 from pathlib import Path
 
 import yaml
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
-
-import config_curves  # noqa: E402
+from sb3_rkhs.experiments import comments as config_curves
 
 
 def _run(folder: Path, seed: int, values: list[float]) -> None:
@@ -45,3 +42,12 @@ def test_blocks_quote_the_runs_and_replace_the_previous_block(tmp_path):
     assert second.count("measured") == 1 and "20.00" in second and "14.00" not in second
     assert "# header" in second and "# hand-written note" in second
     assert yaml.safe_load(second) == before
+
+
+def test_curve_comments_read_the_labelled_runs_and_write_the_set_file(tmp_path):
+    _run(tmp_path / "results" / "toy" / "para-paper", 0, [1.0, 16.0])
+    config = tmp_path / "para.yml"
+    config.write_text("rkhs/Toy-v0:\n  n_episodes: 10\n")
+    text = config_curves.curve_comments(tmp_path / "results", config, "para-paper", ["rkhs/Toy-v0", "rkhs/MountainCar-v0"], write=True)
+    assert "final returns 16.00" in text and "rkhs/MountainCar-v0 measured: no finished run" in text
+    assert config.read_text().startswith("# rkhs/Toy-v0 measured")
