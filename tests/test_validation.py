@@ -117,7 +117,7 @@ def test_hyperparameters_changed_on_load_are_checked_and_take_effect(algo, tmp_p
         (NaturalActorCritic, "ParametricPolicy", {"gradient": "natural"}, "choose one"),
         (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"centres": "random"}}, "centres must be one of"),
         (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"centres": np.zeros((3, 1)), "n_centres": 4}}, "shape"),
-        (ParametricActorCritic, "ParametricPolicy", {"n_centres": 3}, "unexpected keyword argument 'n_centres'"),
+        (ParametricActorCritic, "ParametricPolicy", {"n_centres": 3}, "n_centres is a policy option"),
         (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"action_grid": 1}}, "action_grid must be an integer"),
         (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"kernel": "matern32"}}, "product kernel"),
         (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"action_bandwidth": "auto"}}, "action_bandwidth"),

@@ -8,6 +8,8 @@ the ``"range"`` and ``"auto"`` bandwidths. Every controller resolves its state k
 condition "the same kernels").
 """
 
+from typing import Any
+
 import numpy as np
 
 from sb3_rkhs.kernels import KERNELS, ScalarKernel, median_bandwidth, validate_bandwidth
@@ -84,6 +86,16 @@ class StateBandwidthMixin:
     def set_bandwidth(self, bandwidth: np.ndarray) -> None:
         """Build the policy's kernels with this (d,) state bandwidth."""
         raise NotImplementedError
+
+    def _kernel_options(self) -> dict[str, Any]:
+        """The kernel options as given to the constructor (for ``_get_constructor_parameters``)."""
+        return {"kernel": self.kernel_name, "bandwidth": self.bandwidth_spec, "bandwidth_scale": self.bandwidth_scale}
+
+    def _kernel_description(self) -> dict[str, Any]:
+        """The kernel's name and its resolved bandwidth (or the pending spec), for ``__repr__``."""
+        bandwidth = self.bandwidth
+        shown: Any = f"{self.bandwidth_spec!r} (resolved from the first batch)" if bandwidth is None else np.round(bandwidth, 4).tolist()
+        return {"kernel": repr(self.kernel_name), "bandwidth": shown}
 
     def _state_kernel(self) -> ScalarKernel | None:
         """The scalar state kernel κ, or None while its bandwidth waits for the first batch."""

@@ -15,11 +15,13 @@ Like SB3's ``OnPolicyAlgorithm``, :meth:`BaseKernelActorCritic.learn` alternates
 the loop between the two.
 """
 
+import inspect
 import io
 import pathlib
 import pickle
 import sys
 import time
+import warnings
 import zipfile
 import zlib
 from abc import abstractmethod
@@ -40,7 +42,7 @@ from threadpoolctl import threadpool_limits
 from sb3_rkhs.common.constants import SEED_BOUND
 from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CriticFit, fit_critic
 from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
-from sb3_rkhs.common.policies import BaseKernelPolicy, check_box_spaces
+from sb3_rkhs.common.policies import BaseKernelPolicy, PolicyStateError, check_box_spaces
 from sb3_rkhs.common.rollout import EpisodeBatch, discounted_returns
 from sb3_rkhs.common.schedules import SIGMA_MODES, as_schedule
 from sb3_rkhs.common.validation import check_choice, check_int, check_positive, check_real
@@ -49,6 +51,24 @@ SelfBaseKernelActorCritic = TypeVar("SelfBaseKernelActorCritic", bound="BaseKern
 
 STEP_SIZE_MODES = ("importance", "line_search")
 GRADIENTS = ("vanilla", "natural")
+
+#: arguments of other SB3 algorithms that have no place here, with what plays their part; a
+#: constructor given one of them raises a TypeError that says so
+FOREIGN_ARGUMENTS: dict[str, str] = {
+    "learning_rate": "the step size is step_size (a float, a schedule, 'importance' or 'line_search')",
+    "batch_size": "a batch is n_episodes whole episodes",
+    "n_steps": "a batch is n_episodes whole episodes",
+    "n_epochs": "each batch gives one step along the functional gradient",
+    "ent_coef": "exploration is σ: sigma_init in policy_kwargs, and the sigma_* options",
+    "use_sde": "exploration is σ: sigma_init in policy_kwargs, and the sigma_* options",
+    "action_noise": "exploration is σ: sigma_init in policy_kwargs, and the sigma_* options",
+    "gae_lambda": "the critic regresses discounted returns-to-go (gamma, bootstrap_truncated)",
+    "net_arch": "the policy is a kernel expansion: its options (kernel, bandwidth, ...) go in policy_kwargs",
+    "buffer_size": "the algorithm is on-policy: there is no replay buffer",
+    "learning_starts": "the algorithm is on-policy: there is no replay buffer",
+    "train_freq": "the algorithm is on-policy: one update per batch of n_episodes episodes",
+    "gradient_steps": "the algorithm is on-policy: one update per batch of n_episodes episodes",
+}
 
 
 @dataclass
@@ -127,6 +147,27 @@ class BaseKernelActorCritic(BaseAlgorithm):
     policy_aliases: ClassVar[dict[str, type]] = {}
     policy: BaseKernelPolicy
 
+    def __new__(cls, *args: Any, **kwargs: Any) -> "BaseKernelActorCritic":
+        """Refuse unknown keyword arguments with a hint: another SB3 algorithm's argument says what
+        plays its part here, and a policy option says it belongs in ``policy_kwargs``."""
+        accepted = set(inspect.signature(cls.__init__).parameters)
+        unknown = [name for name in kwargs if name not in accepted]
+        if unknown:
+            hints = []
+            policy_options = {name for policy in cls.policy_aliases.values() for name in inspect.signature(policy.__init__).parameters}
+            for name in unknown:
+                if name in FOREIGN_ARGUMENTS:
+                    hints.append(f"{name}: {FOREIGN_ARGUMENTS[name]}")
+                elif name in policy_options - {"self", "observation_space", "action_space", "seed"}:
+                    hints.append(f"{name} is a policy option: pass policy_kwargs=dict({name}=...)")
+                else:
+                    hints.append(f"{name} is not an argument of {cls.__name__}")
+            raise TypeError(
+                f"{cls.__name__} got unexpected keyword argument(s) {unknown} ({'; '.join(hints)}); "
+                f"see help({cls.__name__}) for its arguments"
+            )
+        return super().__new__(cls)
+
     def __init__(
         self,
         policy: str | type[BaseKernelPolicy],
@@ -161,6 +202,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
         if env is not None:
             env = maybe_make_env(env, verbose)
             check_box_spaces(env.observation_space, env.action_space)
+        if not (isinstance(device, str) and device in ("cpu", "auto")) and th.device(device).type != "cpu":
+            warnings.warn(
+                f"{type(self).__name__} computes with numpy on the CPU; device={device!r} is ignored", UserWarning, stacklevel=2
+            )
         super().__init__(
             policy,
             env,
@@ -169,7 +214,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
             stats_window_size=stats_window_size,
             tensorboard_log=tensorboard_log,
             verbose=verbose,
-            device=device,
+            device="cpu",
             support_multi_env=True,
             seed=seed,
             supported_action_spaces=(spaces.Box,),
@@ -266,9 +311,53 @@ class BaseKernelActorCritic(BaseAlgorithm):
             )
         self._validate_hyperparameters()
         self._build_schedules()
+        self._warn_about_the_env()
         if self._rng is None:  # a fresh model (load restores the saved generator instead)
             self.set_random_seed(self.seed)
-        self.policy = self.policy_class(self.observation_space, self.action_space, seed=self.seed, **self._policy_constructor_kwargs())
+        self.policy = self.policy_class(
+            self._policy_observation_space(), self.action_space, seed=self.seed, **self._policy_constructor_kwargs()
+        )
+
+    def _normalizes_observations(self) -> bool:
+        """Whether the training env is a ``VecNormalize`` that normalises the observations."""
+        vec_normalize = self.get_vec_normalize_env() if self.env is not None else None
+        return vec_normalize is not None and bool(vec_normalize.norm_obs)
+
+    def _policy_observation_space(self) -> spaces.Box:
+        """The observation space the policy is built on.
+
+        A ``VecNormalize`` env keeps the raw observation bounds in its space, but the policy sees
+        normalised observations, so bounds-based options (``bandwidth="range"``, grid or Latin
+        hypercube centres) would be computed on the wrong scale. The policy then gets the same
+        space with unbounded dimensions, so that those options resolve from the first
+        (normalised) batch: the median heuristic for the bandwidth, centres drawn from the batch.
+        """
+        space = self.observation_space
+        assert isinstance(space, spaces.Box)
+        if not self._normalizes_observations():
+            return space
+        return spaces.Box(-np.inf, np.inf, shape=space.shape, dtype=space.dtype)
+
+    def _warn_about_the_env(self) -> None:
+        """Say what the env changes: episodes rounded up to a multiple of the envs, normalised observations."""
+        if self.env is None:
+            return
+        n_envs = self.env.num_envs
+        if n_episodes_rounded := (-(-self.n_episodes // n_envs) * n_envs) - self.n_episodes:
+            warnings.warn(
+                f"n_episodes={self.n_episodes} with {n_envs} envs: each env completes the same number of episodes, so "
+                f"an iteration collects {self.n_episodes + n_episodes_rounded} ({n_episodes_rounded} more)",
+                UserWarning,
+                stacklevel=4,
+            )
+        if self._normalizes_observations():
+            warnings.warn(
+                "the env normalises observations (VecNormalize) but its observation space keeps the raw bounds: the "
+                "policy is built on an unbounded space, so bandwidth='range' and grid or LHS centres resolve from the "
+                "first (normalised) batch instead (the median heuristic, centres drawn from the batch)",
+                UserWarning,
+                stacklevel=4,
+            )
 
     def _policy_constructor_kwargs(self) -> dict[str, Any]:
         """The policy's constructor arguments: ``policy_kwargs`` (subclasses may add defaults that
@@ -313,6 +402,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
                 path, env=env, device=device, custom_objects=custom_objects,
                 print_system_info=print_system_info, force_reset=force_reset, **kwargs,
             )
+        except PolicyStateError as exc:
+            raise ValueError(f"the policy arrays saved in {path!r} do not fit {cls.__name__}'s policy: {exc}") from exc
         except (zipfile.BadZipFile, EOFError, zlib.error, pickle.UnpicklingError, RuntimeError, KeyError, AssertionError, TypeError) as exc:
             raise ValueError(
                 f"could not load a {cls.__name__} model from {path!r}: the file is truncated, corrupt or was not "
@@ -339,7 +430,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
             _, params, _ = load_from_zip_file(load_path_or_dict, device="cpu", load_data=False)
         if params is None or set(params) != {"policy"}:
             found = sorted(params) if params else []
-            raise ValueError(
+            raise PolicyStateError(
                 f"{type(self).__name__} expects saved parameters ['policy'], the file holds {found}; "
                 "was it saved by another algorithm?"
             )
@@ -681,6 +772,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
         if len(self.ep_info_buffer) > 0:
             self.logger.record("rollout/ep_rew_mean", safe_mean([info["r"] for info in self.ep_info_buffer]))
             self.logger.record("rollout/ep_len_mean", safe_mean([info["l"] for info in self.ep_info_buffer]))
+        if self.ep_success_buffer is not None and len(self.ep_success_buffer) > 0:
+            self.logger.record("rollout/success_rate", safe_mean(self.ep_success_buffer))
         self.logger.record("time/fps", fps)
         self.logger.record("time/time_elapsed", int(time_elapsed), exclude="tensorboard")
         self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")

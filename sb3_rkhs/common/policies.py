@@ -10,6 +10,7 @@ in the middle of the box on any Box action space; on symmetric boxes c = 0 and h
 """
 
 import copy
+import pathlib
 from abc import ABC, abstractmethod
 from typing import Any, TypeVar
 
@@ -17,9 +18,20 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 
+from sb3_rkhs.common.validation import check_positive
+
 LOG_2PI = float(np.log(2.0 * np.pi))
 
 SelfPolicy = TypeVar("SelfPolicy", bound="BaseKernelPolicy")
+
+
+class PolicyStateError(RuntimeError, ValueError):
+    """Saved policy arrays that do not fit the policy (missing or extra names, wrong shapes, non-finite values).
+
+    A ValueError, as every bad input here; also a RuntimeError, so that SB3's ``load`` passes it on
+    instead of reading it as the old-DQN case it handles for ValueErrors (which would surface as
+    ``KeyError: 'policy.optimizer'``).
+    """
 
 
 def check_box_spaces(observation_space: spaces.Space, action_space: spaces.Space) -> None:
@@ -153,6 +165,50 @@ class BaseKernelPolicy(ABC):
     def set_training_mode(self, mode: bool) -> None:
         """No-op, for API parity with SB3 policies (there are no layers whose mode changes)."""
 
+    @property
+    def device(self) -> th.device:
+        """The CPU: the policy's arrays are numpy (torch only carries them in saved files)."""
+        return th.device("cpu")
+
+    # ----------------------------------------------------------------- persistence of the policy alone
+    @abstractmethod
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        """The keyword arguments that rebuild this policy (its spaces and options), as SB3 policies give them."""
+
+    def save(self, path: str | pathlib.Path) -> None:
+        """Save the policy alone (its constructor arguments and learnt arrays), as SB3's ``BasePolicy.save``.
+
+        :param path: the file to write
+        """
+        th.save({"state_dict": self.state_dict(), "data": self._get_constructor_parameters()}, path)
+
+    @classmethod
+    def load(cls: type[SelfPolicy], path: str | pathlib.Path, device: th.device | str = "auto") -> SelfPolicy:
+        """Load a policy saved by :meth:`save` (as SB3's ``BasePolicy.load``).
+
+        The file holds the spaces, so it is read with ``weights_only=False`` (pickle): only load
+        files from trusted sources.
+
+        :param path: the file written by :meth:`save`
+        :param device: unused (the arrays live on the CPU as numpy); kept for API parity
+        """
+        try:
+            saved = th.load(path, map_location="cpu", weights_only=False)
+            data, state_dict = saved["data"], saved["state_dict"]
+        except Exception as exc:
+            raise ValueError(f"could not load a {cls.__name__} from {path!r}: not a policy saved by {cls.__name__}.save ({type(exc).__name__}: {exc})") from exc
+        policy = cls(**data)
+        policy.load_state_dict(state_dict)
+        return policy
+
+    def _describe(self) -> dict[str, Any]:
+        """The fields :meth:`__repr__` shows (subclasses add their kernel, centres and exploration)."""
+        return {"observation_dim": self.obs_dim, "action_dim": self.action_dim}
+
+    def __repr__(self) -> str:
+        fields = ", ".join(f"{key}={value}" for key, value in self._describe().items())
+        return f"{type(self).__name__}({fields})"
+
     # ----------------------------------------------------------------- state dict
     @abstractmethod
     def _arrays(self) -> dict[str, np.ndarray]:
@@ -175,7 +231,7 @@ class BaseKernelPolicy(ABC):
         expected = set(self._arrays())
         given = set(state_dict)
         if strict and given != expected:
-            raise ValueError(
+            raise PolicyStateError(
                 f"policy state dict does not match {type(self).__name__}: "
                 f"missing keys {sorted(expected - given)}, unexpected keys {sorted(given - expected)}"
             )
@@ -185,7 +241,12 @@ class BaseKernelPolicy(ABC):
             value = value.detach().cpu().numpy() if isinstance(value, th.Tensor) else value
             arrays[name] = np.array(value, dtype=np.float64, copy=True)
         current = self._arrays()
-        self._set_arrays({name: arrays.get(name, current[name]) for name in expected})
+        try:
+            self._set_arrays({name: arrays.get(name, current[name]) for name in expected})
+        except PolicyStateError:
+            raise
+        except ValueError as exc:
+            raise PolicyStateError(f"policy arrays do not fit {type(self).__name__}: {exc}") from exc
 
 
 class BaseGaussianPolicy(BaseKernelPolicy):
@@ -205,9 +266,8 @@ class BaseGaussianPolicy(BaseKernelPolicy):
         seed: int | None = None,
     ) -> None:
         super().__init__(observation_space, action_space, seed=seed)
-        if not (np.isfinite(sigma_init) and sigma_init > 0):
-            raise ValueError(f"sigma_init must be a positive fraction of the action half-range, got {sigma_init}")
-        self.log_sigma = np.log(sigma_init * self.action_half_range)
+        self.sigma_init = check_positive("sigma_init", sigma_init, "a positive fraction of the action half-range")
+        self.log_sigma = np.log(self.sigma_init * self.action_half_range)
 
     # ----------------------------------------------------------------- mean function
     @abstractmethod
@@ -256,6 +316,9 @@ class BaseGaussianPolicy(BaseKernelPolicy):
     def deterministic_action(self, observations: np.ndarray) -> np.ndarray:
         """The mean c + h(s)."""
         return self.mean(observations)
+
+    def _describe(self) -> dict[str, Any]:
+        return {**super()._describe(), "sigma": np.round(self.sigma, 4).tolist()}
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:

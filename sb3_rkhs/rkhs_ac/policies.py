@@ -68,6 +68,18 @@ class RKHSPolicy(StateBandwidthMixin, BaseGaussianPolicy):
         """Number of centres of the mean's expansion."""
         return 0 if self.expansion is None else self.expansion.n_centres
 
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        return {
+            "observation_space": self.observation_space,
+            "action_space": self.action_space,
+            **self._kernel_options(),
+            "B": self.B,
+            "sigma_init": self.sigma_init,
+        }
+
+    def _describe(self) -> dict[str, Any]:
+        return {**self._kernel_description(), "n_centres": self.n_centres, **super()._describe()}
+
     # ----------------------------------------------------------------- mean
     def mean_offset(self, observations: np.ndarray) -> np.ndarray:
         """h(S) for an (N, d) batch; zero before the first update."""

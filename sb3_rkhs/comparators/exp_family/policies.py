@@ -91,6 +91,7 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
             raise ValueError(f"action_bandwidth must be a positive float, an array or 'range', got {action_bandwidth!r}")
         self.action_grid = int(action_grid)
         self.grid = action_grid_points(self.action_low, self.action_high, self.action_grid)
+        self._action_bandwidth_option = action_bandwidth
         self.action_bandwidth = resolve_bandwidth(action_bandwidth, self.bandwidth_scale, self.action_low, self.action_high)
         self.action_kernel = ScalarKernel(kernel, self.action_bandwidth)
         self._grid_gram = self.action_kernel(self.grid)
@@ -114,6 +115,25 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
 
     def _state_kernel(self) -> ScalarKernel | None:
         return self.state_kernel
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        return {
+            "observation_space": self.observation_space,
+            "action_space": self.action_space,
+            "action_grid": self.action_grid,
+            **self._kernel_options(),
+            "action_bandwidth": self._action_bandwidth_option,
+            "sigma_init": self.sigma_init,
+        }
+
+    def _describe(self) -> dict[str, Any]:
+        return {
+            **self._kernel_description(),
+            "action_grid": self.action_grid,
+            "n_centres": self.n_centres,
+            "temperature": round(self.temperature, 4),
+            **super()._describe(),
+        }
 
     @property
     def n_centres(self) -> int:

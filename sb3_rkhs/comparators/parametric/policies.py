@@ -133,6 +133,8 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
                 raise ValueError(f"centres must be a finite array of shape ({n_centres}, {self.obs_dim}), got shape {given.shape}")
             self.centres = given
         self.centre_mode = mode
+        self._centres_option = centres
+        self.init_scale = init_scale
         self.weights = init_scale * self.action_half_range * init_rng.standard_normal((int(n_centres), self.action_dim))
         self.kernel: ScalarKernel | None = None
         self._resolve_bandwidth(None)
@@ -167,6 +169,20 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
 
     def _state_kernel(self) -> ScalarKernel | None:
         return self.kernel
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        return {
+            "observation_space": self.observation_space,
+            "action_space": self.action_space,
+            "n_centres": self.n_centres,
+            "centres": self._centres_option,
+            "init_scale": self.init_scale,
+            **self._kernel_options(),
+            "sigma_init": self.sigma_init,
+        }
+
+    def _describe(self) -> dict[str, Any]:
+        return {**self._kernel_description(), "n_centres": self.n_centres, "centres": repr(self.centre_mode), **super()._describe()}
 
     def features(self, observations: np.ndarray) -> np.ndarray:
         """Φ(S) = κ(S, C), the (N, n) features of eq. 19."""
