@@ -9,7 +9,7 @@ constructor's default.
 
 The main table (20 centres) gives, over seeds, the mean ± standard error of the final undiscounted
 return of the deterministic policy (evaluated from s0 on a separate env, not counted) and the env
-steps to reach 90% of the DP optimum (``envs.REFERENCE_OPTIMA``). ``--sweep`` adds the Fig. 5
+steps to reach 90% of the DP optimum (``sb3_rkhs.envs.REFERENCE_OPTIMA``). ``--sweep`` adds the Fig. 5
 sweep over the centre budget (the 20-centre runs of the main table are reused) and says whether
 RKHS2 degrades less than the others as centres are cut.
 
@@ -29,7 +29,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.dirname(__file__))
 from curves import CurveCallback  # noqa: E402
 
-from envs import REFERENCE_OPTIMA  # noqa: E402
+from sb3_rkhs.envs import REFERENCE_OPTIMA  # noqa: E402
 from sb3_rkhs import (  # noqa: E402
     ExpFamilyRKHSActorCritic,
     NaturalActorCritic,

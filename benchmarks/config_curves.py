@@ -4,7 +4,7 @@ Every entry of ``zoo_configs/*.yml`` carries a comment with the learning curve i
 script writes that comment from the tidy CSVs and status JSONs of a sweep (the runner's results
 folder), so the figures in the YAML are the measured ones: seeds, env steps, evaluation episodes,
 the per-seed final undiscounted returns, their median as a share of the DP optimum
-(``envs.REFERENCE_OPTIMA``) and the median curve at a few points.
+(``sb3_rkhs.envs.REFERENCE_OPTIMA``) and the median curve at a few points.
 
     python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1
     python benchmarks/config_curves.py --results results/paper --algos para,nat,parac,rkhs1 --write
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envs import REFERENCE_OPTIMA
+from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments.configs import ENVS
 from sb3_rkhs.experiments.report import read_run
 from sb3_rkhs.experiments.runner import read_status

@@ -24,7 +24,7 @@ import gymnasium as gym
 import numpy as np
 
 import optimum_dp
-from envs import REFERENCE_OPTIMA
+from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments.curves import episode_returns
 from sb3_rkhs.experiments.grid import EVAL_SEED
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel

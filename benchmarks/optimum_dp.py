@@ -35,10 +35,10 @@ import numpy as np
 from numpy.polynomial.hermite_e import hermegauss
 from scipy import sparse
 
-from envs import ENV_SPECS
-from envs.mountain_car import MountainCarEnv, mountain_car_dynamics, mountain_car_reward
-from envs.pendulum import PendulumSwingupEnv, pendulum_dynamics, pendulum_reward
-from envs.toy import ToyEnv, toy_dynamics, toy_reward
+from sb3_rkhs.envs import ENV_SPECS
+from sb3_rkhs.envs.mountain_car import MountainCarEnv, mountain_car_dynamics, mountain_car_reward
+from sb3_rkhs.envs.pendulum import PendulumSwingupEnv, pendulum_dynamics, pendulum_reward
+from sb3_rkhs.envs.toy import ToyEnv, toy_dynamics, toy_reward
 
 GAMMA = 0.99
 

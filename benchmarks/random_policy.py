@@ -9,7 +9,7 @@ import time
 import gymnasium as gym
 import numpy as np
 
-from envs import ENV_SPECS
+from sb3_rkhs.envs import ENV_SPECS
 
 
 def main() -> None:

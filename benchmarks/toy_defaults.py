@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 from curves import CurveCallback  # noqa: E402
 
-from envs import REFERENCE_OPTIMA  # noqa: E402
+from sb3_rkhs.envs import REFERENCE_OPTIMA  # noqa: E402
 from sb3_rkhs import RKHSActorCritic  # noqa: E402
 
 ENV = "rkhs/Toy-v0"

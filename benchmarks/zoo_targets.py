@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from envs import REFERENCE_OPTIMA
+from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import paper_grid, run_sweep
 from sb3_rkhs.experiments.configs import ENVS
 from sb3_rkhs.experiments.grid import EVAL_SEED

@@ -9,10 +9,10 @@ from gymnasium.envs.registration import register, registry
 
 #: id -> (entry point, horizon)
 ENV_SPECS = {
-    "rkhs/Toy-v0": ("envs.toy:ToyEnv", 20),
-    "rkhs/MountainCar-v0": ("envs.mountain_car:MountainCarEnv", 100),
-    "rkhs/PendulumSwingup-v0": ("envs.pendulum:PendulumSwingupEnv", 400),
-    "rkhs/Quadcopter-v0": ("envs.quadcopter:QuadcopterEnv", 50),
+    "rkhs/Toy-v0": ("sb3_rkhs.envs.toy:ToyEnv", 20),
+    "rkhs/MountainCar-v0": ("sb3_rkhs.envs.mountain_car:MountainCarEnv", 100),
+    "rkhs/PendulumSwingup-v0": ("sb3_rkhs.envs.pendulum:PendulumSwingupEnv", 400),
+    "rkhs/Quadcopter-v0": ("sb3_rkhs.envs.quadcopter:QuadcopterEnv", 50),
 }
 
 #: Optimal expected returns from s0 (undiscounted, and discounted with γ = 0.99), by finite-horizon

@@ -1,6 +1,6 @@
 """Quadcopter waypoint task: the QRSim Pelican model under a velocity PID, flown to a target point.
 
-The dynamics are the pure functions of :mod:`envs.quadcopter_dynamics`; this module is the
+The dynamics are the pure functions of :mod:`sb3_rkhs.envs.quadcopter_dynamics`; this module is the
 Gymnasium wrapper (SPEC.md section 3, "Quadcopter").
 """
 
@@ -10,8 +10,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from envs._validation import check_action
-from envs.quadcopter_dynamics import (
+from ._validation import check_action
+from .quadcopter_dynamics import (
     NOISE_SIZE,
     QuadcopterParams,
     hover_state,
@@ -20,7 +20,7 @@ from envs.quadcopter_dynamics import (
     out_of_limits,
     target_reward,
 )
-from envs.rendering import Canvas
+from .rendering import Canvas
 
 #: side of each square view of the rendered frame, in pixels
 _PANEL = 250
@@ -50,7 +50,7 @@ class QuadcopterEnv(gym.Env):
     holds the action for 5 PID ticks of 0.02 s (0.1 s); every tick runs the PID and one Heun step
     of the ODE, with dynamics noise N(0, 0.2²) on the derivatives of u, v, w, p, q and r, drawn
     once per tick. The dynamics are the pure, batch-vectorised functions of
-    :mod:`envs.quadcopter_dynamics`.
+    :mod:`sb3_rkhs.envs.quadcopter_dynamics`.
 
     ## Action Space
 
@@ -105,7 +105,7 @@ class QuadcopterEnv(gym.Env):
 
     ```python
     >>> import gymnasium as gym
-    >>> import envs
+    >>> import sb3_rkhs  # registers the rkhs/* ids
     >>> env = gym.make("rkhs/Quadcopter-v0", noise_std=0.0, render_mode="rgb_array")
     ```
 
@@ -123,7 +123,7 @@ class QuadcopterEnv(gym.Env):
     - `position_bound`, `thrust_bound`: observation bounds of the position (m, default 50) and the
       thrust (N, default 40).
     - `params`: the model and PID constants, a
-      :class:`~envs.quadcopter_dynamics.QuadcopterParams` or a mapping of overrides by field name,
+      :class:`~sb3_rkhs.envs.quadcopter_dynamics.QuadcopterParams` or a mapping of overrides by field name,
       e.g. `{"mass": 1.7, "kvp": 0.3}` (default: the SPEC's constants).
     """
 

@@ -3,7 +3,7 @@
 Every function here is pure and vectorised over any number of leading batch dimensions: a state
 is an array of shape ``(..., 13)`` laid out as :data:`STATE_LABELS`, controls are ``(..., 5)``
 (:data:`CONTROL_LABELS`), and the PID state is ``(..., 6)`` (:data:`PID_STATE_LABELS`). The
-Gymnasium wrapper is :class:`envs.quadcopter.QuadcopterEnv`; vectorised rollouts and tests can call
+Gymnasium wrapper is :class:`sb3_rkhs.envs.quadcopter.QuadcopterEnv`; vectorised rollouts and tests can call
 these functions directly.
 
 The model is QRSim's ``pelicanODE.m`` (the airframe together with its onboard attitude controller,

@@ -6,8 +6,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from envs._validation import check_action, check_state
-from envs.rendering import Canvas
+from ._validation import check_action, check_state
+from .rendering import Canvas
 
 
 def toy_dynamics(

@@ -1,9 +1,9 @@
 """sb3-rkhs: policies in vector-valued RKHS (Lever & Stafford, AISTATS 2015) for Stable-Baselines3.
 
-Importing the package registers the ``rkhs/*`` environments (see :mod:`envs`).
+Importing the package registers the ``rkhs/*`` environments (see :mod:`sb3_rkhs.envs`).
 """
 
-import envs  # noqa: F401  (registers rkhs/Toy-v0, rkhs/MountainCar-v0, rkhs/PendulumSwingup-v0, rkhs/Quadcopter-v0)
+from sb3_rkhs import envs  # noqa: F401  (registers rkhs/Toy-v0, rkhs/MountainCar-v0, rkhs/PendulumSwingup-v0, rkhs/Quadcopter-v0)
 from sb3_rkhs.comparators import (
     ExpFamilyPolicy,
     ExpFamilyRKHSActorCritic,

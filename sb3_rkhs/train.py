@@ -13,7 +13,7 @@ import gymnasium as gym
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 
-from envs import REFERENCE_OPTIMA, SPEC_OPTIMA
+from sb3_rkhs.envs import REFERENCE_OPTIMA, SPEC_OPTIMA
 from sb3_rkhs import RKHSActorCritic
 
 

@@ -13,9 +13,9 @@ import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
-import envs  # noqa: F401  (registers the rkhs/* ids)
-from envs._validation import check_action, check_state
-from envs.pendulum import wrap_angle
+import sb3_rkhs.envs  # noqa: F401  (registers the rkhs/* ids)
+from sb3_rkhs.envs._validation import check_action, check_state
+from sb3_rkhs.envs.pendulum import wrap_angle
 
 HORIZONS = {"rkhs/Toy-v0": 20, "rkhs/MountainCar-v0": 100, "rkhs/PendulumSwingup-v0": 400}
 ENV_IDS = list(HORIZONS)

@@ -18,7 +18,7 @@ from sb3_rkhs.experiments.runner import COLUMNS, is_finished, read_status, run_s
 from sb3_rkhs.experiments.stats import bootstrap_ci, hold, iqm, mean_se
 
 TOY = "rkhs/Toy-v0"
-TOY_OPTIMUM = 16.90  # envs.REFERENCE_OPTIMA["rkhs/Toy-v0"]["undiscounted"]
+TOY_OPTIMUM = 16.90  # sb3_rkhs.envs.REFERENCE_OPTIMA["rkhs/Toy-v0"]["undiscounted"]
 
 # Toy's horizon is 20: 4 episodes are 80 env steps per iteration, PPO's rollout is 80 steps too,
 # so a 320-step budget evaluated every 80 steps gives points at 0, 80, 160, 240, 320.

@@ -1,4 +1,4 @@
-"""Tests of the QRSim Pelican port (envs.quadcopter_dynamics) and of rkhs/Quadcopter-v0."""
+"""Tests of the QRSim Pelican port (sb3_rkhs.envs.quadcopter_dynamics) and of rkhs/Quadcopter-v0."""
 
 import copy
 import math
@@ -11,9 +11,9 @@ import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
-import envs  # noqa: F401  (registers the rkhs/* ids)
-from envs.quadcopter import QuadcopterEnv
-from envs.quadcopter_dynamics import (
+import sb3_rkhs.envs  # noqa: F401  (registers the rkhs/* ids)
+from sb3_rkhs.envs.quadcopter import QuadcopterEnv
+from sb3_rkhs.envs.quadcopter_dynamics import (
     DEFAULT_PARAMS,
     QuadcopterParams,
     dcm,

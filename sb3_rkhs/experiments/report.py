@@ -2,7 +2,7 @@
 
 Per env, one PNG with the mean ± standard error of the undiscounted evaluation return against the
 iteration and against env steps, one line per controller and the DP optimum as a dashed line
-where it is known (:data:`envs.REFERENCE_OPTIMA`); for the centre-budget sweep, the final return
+where it is known (:data:`sb3_rkhs.envs.REFERENCE_OPTIMA`); for the centre-budget sweep, the final return
 against the budget. The markdown table gives, per env and controller, the final return (mean ±
 s.e.), its IQM with a 95% bootstrap CI, % of optimum, env steps to 90% of the optimum, and the
 training wall seconds, and says whether the two best controllers are apart beyond noise.
@@ -357,7 +357,7 @@ def write_report(results: Path) -> str:
 
     :param results: the results folder of one or more sweeps
     """
-    from envs import REFERENCE_OPTIMA
+    from sb3_rkhs.envs import REFERENCE_OPTIMA
 
     results = Path(results)
     if not results.is_dir():

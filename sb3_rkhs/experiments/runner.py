@@ -266,7 +266,7 @@ class SweepSummary:
 
 
 def _progress_line(result: RunResult, k: int, n: int) -> str:
-    from envs import REFERENCE_OPTIMA
+    from sb3_rkhs.envs import REFERENCE_OPTIMA
 
     head = f"[{k}/{n} done] {result.job.name}"
     if result.state != "done":
