@@ -2,6 +2,7 @@
 
 Usage::
 
+    python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -tb runs/
     python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -conf zoo_configs/rkhs_ac.yml -tb runs/
     python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -conf zoo_configs/rkhs_ac.yml \\
         -i logs/rkhs_ac/rkhs-Toy-v0_1/rkhs-Toy-v0.zip -n 5000
@@ -11,12 +12,15 @@ Usage::
     python -m sb3_rkhs.zoo record_video --algo rkhs_ac --env rkhs/Toy-v0 -f logs/ -n 200
 
 Every flag after the subcommand is rl_zoo3's own (``python -m sb3_rkhs.zoo train -h`` lists them).
-The ``rkhs/*`` envs are registered on import, so ``--gym-packages envs`` is not needed (and
+Without ``-conf``/``--conf-file``, ``train`` of one of the package's algorithms reads the package's
+own ``zoo_configs/<algo>.yml`` (installed inside the package), from any working directory.
+The ``rkhs/*`` envs are registered on import, so ``--gym-packages`` is not needed (and
 ``record_video`` has no such flag). Several ``-optimize`` workers given the same ``--storage`` and
 ``--study-name`` share one study. The zoo's code runs unchanged: this module only adds entries to
 ``rl_zoo3.ALGOS`` and to its hyperparameter sampler and converter tables, then calls the zoo.
 """
 
+import argparse
 import importlib
 import runpy
 import sys
@@ -25,6 +29,7 @@ import rl_zoo3
 import rl_zoo3.hyperparams_opt
 
 from sb3_rkhs import ALGOS
+from sb3_rkhs.experiments.configs import default_config_dir
 from sb3_rkhs.hyperparams import SAMPLERS
 
 COMMANDS = ("train", "enjoy", "record_video")
@@ -36,6 +41,25 @@ def register() -> None:
     for key, (sampler, converter) in SAMPLERS.items():
         rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[key] = sampler
         rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[key] = converter
+
+
+def with_default_config(args: list[str]) -> list[str]:
+    """``train`` arguments, with ``-conf`` naming the package's YAML when none is given and the algo is ours.
+
+    rl_zoo3 would otherwise look for ``hyperparams/<algo>.yml`` inside rl_zoo3 itself.
+
+    :param args: the flags after ``train``
+    """
+    parser = argparse.ArgumentParser(add_help=False, exit_on_error=False)
+    parser.add_argument("--algo", default="ppo")
+    parser.add_argument("-conf", "--conf-file", default=None)
+    try:
+        known, _ = parser.parse_known_args(args)
+    except argparse.ArgumentError:  # malformed flags: rl_zoo3's own parser reports them
+        return args
+    if known.conf_file is not None or known.algo not in ALGOS:
+        return args
+    return [*args, "-conf", str(default_config_dir() / f"{known.algo}.yml")]
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -53,7 +77,8 @@ def main(argv: list[str] | None = None) -> None:
         raise SystemExit(2)
     command = argv[0]
     register()
-    sys.argv = [f"python -m sb3_rkhs.zoo {command}", *argv[1:]]  # argv[0] is argparse's program name
+    args = with_default_config(argv[1:]) if command == "train" else argv[1:]
+    sys.argv = [f"python -m sb3_rkhs.zoo {command}", *args]  # argv[0] is argparse's program name
     if command == "record_video":  # its code lives under `if __name__ == "__main__"`, not in a function
         runpy.run_module("rl_zoo3.record_video", run_name="__main__")
     else:

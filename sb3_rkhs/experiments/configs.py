@@ -70,9 +70,13 @@ UNSUPPORTED_KEYS = ("frame_stack", "vec_env_wrapper", "noise_type", "noise_std",
 
 
 def default_config_dir() -> Path:
-    """The repository's ``zoo_configs`` folder (beside the package), else ``./zoo_configs``."""
-    beside = Path(__file__).resolve().parents[2] / "zoo_configs"
-    return beside if beside.is_dir() else Path("zoo_configs")
+    """The package's zoo configs: ``sb3_rkhs/zoo_configs`` installed, the repository's ``zoo_configs``
+    folder (beside the package) in a source tree or an editable install, else ``./zoo_configs``."""
+    package = Path(__file__).resolve().parents[1]
+    for candidate in (package / "zoo_configs", package.parent / "zoo_configs"):
+        if candidate.is_dir():
+            return candidate
+    return Path("zoo_configs")
 
 
 def display_path(path: Path) -> str:
