@@ -25,8 +25,16 @@ import importlib
 import runpy
 import sys
 
-import rl_zoo3
-import rl_zoo3.hyperparams_opt
+try:
+    import rl_zoo3
+    import rl_zoo3.hyperparams_opt
+except ModuleNotFoundError as exc:  # the [zoo] extra is not installed
+    if exc.name != "rl_zoo3":
+        raise
+    MISSING = "python -m sb3_rkhs.zoo needs rl_zoo3, which is not installed: pip install 'sb3-rkhs[zoo]'"
+    if __name__ == "__main__":
+        sys.exit(f"error: {MISSING}")
+    raise ModuleNotFoundError(MISSING, name="rl_zoo3") from exc
 
 from sb3_rkhs import ALGOS
 from sb3_rkhs.experiments.configs import default_config_dir

@@ -13,6 +13,7 @@ retries the failed ones. Each algorithm's config and its origin are printed befo
 """
 
 import argparse
+import importlib.util
 import sys
 from pathlib import Path
 
@@ -105,6 +106,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "report":
             print(write_report(args.results))
             return 0
+        if importlib.util.find_spec("rl_zoo3") is None:  # the runs build their models with rl_zoo3's code
+            raise ValueError(f"{args.command} needs rl_zoo3, which is not installed: pip install 'sb3-rkhs[zoo]'")
         algos, skipped = resolve_algos(args.algos)
         for message in skipped:
             print(message)
