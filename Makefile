@@ -1,5 +1,6 @@
 # Two commands do all the setup: `make train` (main job) and `make test` (the suite).
-# Both create or reuse .venv and install the pinned versions from requirements-lock.txt.
+# Both create or reuse .venv and install the pinned versions: torch's CPU build from requirements-torch.txt
+# (on its own, so that only torch is looked up on PyTorch's CPU index), then requirements-lock.txt.
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
@@ -7,9 +8,10 @@ STAMP := $(VENV)/.installed
 
 .PHONY: train test tensorboard venv clean
 
-$(STAMP): requirements-lock.txt setup.cfg pyproject.toml
+$(STAMP): requirements-torch.txt requirements-lock.txt setup.cfg pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet --no-deps -r requirements-torch.txt
 	$(PY) -m pip install --quiet -r requirements-lock.txt
 	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
