@@ -3,7 +3,19 @@
 Importing the package registers the ``rkhs/*`` environments (see :mod:`sb3_rkhs.envs`).
 """
 
-from sb3_rkhs import envs  # noqa: F401  (registers rkhs/Toy-v0, rkhs/MountainCar-v0, rkhs/PendulumSwingup-v0, rkhs/Quadcopter-v0)
+try:
+    from sb3_rkhs import envs  # noqa: F401  (registers rkhs/Toy-v0, rkhs/MountainCar-v0, rkhs/PendulumSwingup-v0, rkhs/Quadcopter-v0)
+except ImportError:  # the repository's envs/ folder becomes sb3_rkhs.envs only when installed
+    from importlib.util import find_spec
+
+    if find_spec("sb3_rkhs.envs") is not None:
+        raise
+    raise ImportError(
+        f"sb3_rkhs was imported from the repository folder {__path__[0]}, which has no envs subpackage: the "
+        "install maps the repository's envs/ into the package. In the repository, install it in editable mode "
+        "(pip install -e . or make); with a regular install, run Python from outside the repository."
+    ) from None
+
 from sb3_rkhs.comparators import (
     ExpFamilyPolicy,
     ExpFamilyRKHSActorCritic,

@@ -74,6 +74,15 @@ def test_the_envs_load_once_under_one_name():
     assert result.stdout.strip() == "[]"
 
 
+def test_a_source_tree_without_install_says_how_to_install(tmp_path):
+    shutil.copytree(ROOT / "sb3_rkhs", tmp_path / "sb3_rkhs", ignore=shutil.ignore_patterns("__pycache__"))
+    result = subprocess.run(  # -S: no site-packages, so no install of the package either
+        [sys.executable, "-S", "-c", "import sb3_rkhs"], cwd=tmp_path, capture_output=True, text=True, timeout=60
+    )
+    assert result.returncode == 1
+    assert "has no envs subpackage" in result.stderr and "pip install -e ." in result.stderr
+
+
 # ----------------------------------------------------------------------------- setup.cfg
 def test_setup_cfg_lists_every_subpackage():
     """``packages`` is an explicit list (``find:`` cannot map envs/ into sb3_rkhs): it must not miss one."""
