@@ -52,7 +52,8 @@ def register() -> None:
 
 
 def with_default_config(args: list[str]) -> list[str]:
-    """``train`` arguments, with ``-conf`` naming the package's YAML when none is given and the algo is ours.
+    """``train`` arguments, with ``-conf`` naming the package's YAML when none is given and the algo is ours
+    (and the package has a ``<algo>.yml``).
 
     rl_zoo3 would otherwise look for ``hyperparams/<algo>.yml`` inside rl_zoo3 itself.
 
@@ -65,9 +66,10 @@ def with_default_config(args: list[str]) -> list[str]:
         known, _ = parser.parse_known_args(args)
     except argparse.ArgumentError:  # malformed flags: rl_zoo3's own parser reports them
         return args
-    if known.conf_file is not None or known.algo not in ALGOS:
+    packaged = default_config_dir() / f"{known.algo}.yml"
+    if known.conf_file is not None or known.algo not in ALGOS or not packaged.is_file():
         return args
-    return [*args, "-conf", str(default_config_dir() / f"{known.algo}.yml")]
+    return [*args, "-conf", str(packaged)]
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -105,18 +105,16 @@ def test_every_import_of_the_package_is_declared():
 
 
 # ----------------------------------------------------------------------------- the packaged zoo configs
-def test_the_default_config_folder_holds_every_algorithms_yaml():
-    folder = default_config_dir()
-    assert folder.is_absolute()
-    for algo in sb3_rkhs.ALGOS:
-        assert "rkhs/Toy-v0" in yaml.safe_load((folder / f"{algo}.yml").read_text())
+def test_the_default_config_folder_is_the_repositorys_in_a_source_install():
+    assert default_config_dir() == ROOT / "zoo_configs"  # the editable install maps it; a wheel holds a copy
+    assert "rkhs/Toy-v0" in yaml.safe_load((default_config_dir() / "rkhs_ac.yml").read_text())
 
 
 @pytest.mark.parametrize(
     ("args", "added"),
     [
         (["--algo", "rkhs_ac", "--env", "rkhs/Toy-v0"], "rkhs_ac"),
-        (["--algo=parac", "-n", "-1"], "parac"),
+        (["--algo=rkhs_ac", "-n", "-1"], "rkhs_ac"),
         (["--algo", "rkhs_ac", "-conf", "mine.yml"], None),
         (["--algo", "rkhs_ac", "--conf-file=mine.yml"], None),
         (["--algo", "ppo", "--env", "Pendulum-v1"], None),  # rl_zoo3's own YAML
@@ -127,6 +125,11 @@ def test_the_default_config_folder_holds_every_algorithms_yaml():
 def test_train_gets_the_packaged_yaml_only_without_a_conf_flag(args, added):
     expected = args if added is None else [*args, "-conf", str(default_config_dir() / f"{added}.yml")]
     assert with_default_config(args) == expected
+
+
+def test_train_without_a_packaged_yaml_is_left_to_rl_zoo3(monkeypatch, tmp_path):
+    monkeypatch.setattr("sb3_rkhs.zoo.default_config_dir", lambda: tmp_path)  # a folder with no rkhs_ac.yml
+    assert with_default_config(["--algo", "rkhs_ac"]) == ["--algo", "rkhs_ac"]
 
 
 def test_zoo_train_without_conf_from_another_directory(tmp_path):
@@ -185,8 +188,10 @@ def test_the_wheel_holds_envs_configs_license_and_py_typed_and_runs_from_them(tm
     (wheel,) = (tmp_path / "dist").glob("sb3_rkhs-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
     assert {name.split("/")[0] for name in names} == {"sb3_rkhs", wheel.name.split("-py3")[0] + ".dist-info"}
-    for config in (ROOT / "zoo_configs").glob("*.yml"):
-        assert f"sb3_rkhs/zoo_configs/{config.name}" in names
+    configs = sorted((ROOT / "zoo_configs").rglob("*.yml"))
+    assert configs
+    for config in configs:
+        assert f"sb3_rkhs/zoo_configs/{config.relative_to(ROOT / 'zoo_configs').as_posix()}" in names
     for module in (ROOT / "envs").glob("*.py"):
         assert f"sb3_rkhs/envs/{module.name}" in names
     assert "sb3_rkhs/py.typed" in names
