@@ -10,7 +10,7 @@ policies' ``n_centres``) is swept. Every run is evaluated with the deterministic
 evaluation-seed convention).
 
 The main table (``--centres`` centres) is the report's: per controller, the final undiscounted
-return (mean ± standard error over seeds), its IQM, % of the DP optimum (``envs.REFERENCE_OPTIMA``),
+return (mean ± standard error over seeds), its IQM, % of the DP optimum (``sb3_rkhs.envs.REFERENCE_OPTIMA``),
 the env steps to 90% of it, and the wall seconds. ``--sweep`` adds the Fig. 5 table over the
 centre budgets and says whether RKHS2 degrades less than the others as centres are cut.
 
@@ -21,7 +21,7 @@ import argparse
 import time
 from pathlib import Path
 
-from envs import REFERENCE_OPTIMA
+from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import budget_grid, run_sweep
 from sb3_rkhs.experiments.configs import CONTROLLERS, default_config_dir
 from sb3_rkhs.experiments.report import budget_table, group_runs, markdown_table, read_run, summarise

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envs import REFERENCE_OPTIMA
+from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import env_grid, run_sweep
 from sb3_rkhs.experiments.configs import ENVS, default_config_dir, run_label, short_name
 from sb3_rkhs.experiments.grid import EVAL_SEED

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from envs import REFERENCE_OPTIMA
+from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import env_grid, run_sweep
 from sb3_rkhs.experiments.configs import default_config_dir
 from sb3_rkhs.experiments.report import read_run

@@ -18,6 +18,7 @@ config and its origin are printed before the runs start.
 """
 
 import argparse
+import importlib.util
 import sys
 from pathlib import Path
 
@@ -163,6 +164,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "comments":
             _comments(args)
             return 0
+        if importlib.util.find_spec("rl_zoo3") is None:  # the runs build their models with rl_zoo3's code
+            raise ValueError(f"{args.command} needs rl_zoo3, which is not installed: pip install 'sb3-rkhs[zoo]'")
         algos, skipped = resolve_algos(args.algos, DEFAULT_SETS[args.command])
         for message in skipped:
             print(message)
