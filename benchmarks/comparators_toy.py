@@ -47,10 +47,20 @@ def main() -> None:
     budgets = sorted(set(args.budgets) | {args.centres}) if args.sweep else [args.centres]
     algos = [(algo, "paper") for algo in args.controllers]
     jobs = budget_grid(
-        budgets, algos, args.seeds, default_config_dir(), ENV, timesteps=args.timesteps,
-        eval_every=args.eval_every, eval_episodes=args.eval_episodes, eval_seeding="per_seed",
+        budgets,
+        algos,
+        args.seeds,
+        default_config_dir(),
+        ENV,
+        timesteps=args.timesteps,
+        eval_every=args.eval_every,
+        eval_episodes=args.eval_episodes,
+        eval_seeding="per_seed",
     )
-    print(f"{ENV}: {len(args.controllers)} controllers × {len(budgets)} centre budgets × {args.seeds} seeds, {args.timesteps} env steps per run")
+    print(
+        f"{ENV}: {len(args.controllers)} controllers × {len(budgets)} centre budgets × {args.seeds} seeds, "
+        f"{args.timesteps} env steps per run"
+    )
     start = time.perf_counter()
     run_sweep(jobs, args.results, workers=args.workers, log=lambda line: None)
     _, by_budget = group_runs([read_run(job.csv_path(args.results)) for job in jobs])
@@ -62,9 +72,15 @@ def main() -> None:
     if args.sweep:
         print(f"\nFig. 5 sweep: final return (mean ± s.e., seeds) per centre budget\n{budget_table(by_algo)}")
         low, high = min(budgets), max(budgets)
-        finals = {label: {b: mean_se([r.curve.undiscounted[-1] for r in per[b]])[0] for b in (low, high)} for label, per in by_algo.items()}
+        finals = {
+            label: {b: mean_se([r.curve.undiscounted[-1] for r in per[b]])[0] for b in (low, high)}
+            for label, per in by_algo.items()
+        }
         drops = {label: f[high] - f[low] for label, f in finals.items()}
-        print(f"\ndrop in final return from {high} to {low} centres: " + ", ".join(f"{n} {d:.2f}" for n, d in drops.items()))
+        print(
+            f"\ndrop in final return from {high} to {low} centres: "
+            + ", ".join(f"{n} {d:.2f}" for n, d in drops.items())
+        )
         rkhs2 = "rkhs_ac-paper"
         if rkhs2 in drops and len(drops) > 1:
             others = {n: d for n, d in drops.items() if n != rkhs2}

@@ -66,9 +66,14 @@ def main() -> None:
     centres, rss, secs = np.array(health.centres), np.array(health.rss), np.array(health.seconds)
     n = len(secs)
     tenth = max(1, n // 10)
-    print(f"{args.env}: {model.num_timesteps} env steps, {n} iterations in {total:.0f} s ({model.num_timesteps / total:.0f} steps/s)")
-    print(f"centres: max {centres.max()} (budget {model.max_centres}), final {centres[-1]}: "
-          f"{'PASS' if centres.max() <= model.max_centres else 'FAIL'}")
+    print(
+        f"{args.env}: {model.num_timesteps} env steps, {n} iterations in {total:.0f} s "
+        f"({model.num_timesteps / total:.0f} steps/s)"
+    )
+    print(
+        f"centres: max {centres.max()} (budget {model.max_centres}), final {centres[-1]}: "
+        f"{'PASS' if centres.max() <= model.max_centres else 'FAIL'}"
+    )
     marks = [tenth - 1, n // 4, n // 2, 3 * n // 4, n - 1]
     print("RSS MiB at 10/25/50/75/100% of the run: " + ", ".join(f"{rss[i]:.1f}" for i in marks))
     growth = rss[-1] - rss[tenth - 1]
@@ -76,10 +81,15 @@ def main() -> None:
     monitor = model.env.envs[0]
     history = [monitor.episode_returns, monitor.episode_lengths, monitor.episode_times]
     held = sum(sys.getsizeof(h) + sum(sys.getsizeof(x) for x in h) for h in history) / 2**20
-    print(f"of which SB3's Monitor keeps every episode's return, length and time: {len(history[0])} episodes, {held:.1f} MiB")
+    print(
+        f"of which SB3's Monitor keeps every episode's return, length and time: {len(history[0])} episodes, "
+        f"{held:.1f} MiB"
+    )
     first, last = np.median(secs[:tenth]), np.median(secs[-tenth:])
-    print(f"median seconds per iteration, first 10%: {first * 1e3:.1f} ms, last 10%: {last * 1e3:.1f} ms, "
-          f"ratio {last / first:.2f}: {'PASS' if last / first < 1.25 else 'FAIL'}")
+    print(
+        f"median seconds per iteration, first 10%: {first * 1e3:.1f} ms, last 10%: {last * 1e3:.1f} ms, "
+        f"ratio {last / first:.2f}: {'PASS' if last / first < 1.25 else 'FAIL'}"
+    )
 
 
 if __name__ == "__main__":

@@ -22,8 +22,8 @@ import time
 
 import gymnasium as gym
 import numpy as np
-
 import optimum_dp
+
 from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments.curves import episode_returns
 from sb3_rkhs.experiments.grid import EVAL_SEED
@@ -54,8 +54,10 @@ class ClippedMean:
 def summary(name: str, returns: np.ndarray, reference: np.ndarray | None = None) -> str:
     """Mean on the first 50 and on all episodes, with the spread; the paired difference to ``reference``."""
     n = len(returns)
-    line = (f"{name:<38} first 50: {returns[:50].mean():6.2f}   all {n}: {returns.mean():6.2f} +- "
-            f"{returns.std(ddof=1) / np.sqrt(n):.2f} (episode std {returns.std(ddof=1):.1f})")
+    line = (
+        f"{name:<38} first 50: {returns[:50].mean():6.2f}   all {n}: {returns.mean():6.2f} +- "
+        f"{returns.std(ddof=1) / np.sqrt(n):.2f} (episode std {returns.std(ddof=1):.1f})"
+    )
     if reference is not None:
         diff = returns - reference
         line += f"   paired difference to DP {diff.mean():+.2f} +- {diff.std(ddof=1) / np.sqrt(n):.2f}"
@@ -84,8 +86,13 @@ def main() -> None:
     kernel = SeparableKernel(ScalarKernel("rbf", bandwidth.astype(float)), action_dim=1)
     for budget in map(int, args.centres.split(",")):
         # targets at twice the bang-bang actions, so that the clipped fit saturates where the DP does
-        f = fit_expansion(kernel, states.reshape(-1, 2), 2.0 * actions.reshape(-1, 1), max_centres=budget,
-                          rng=np.random.default_rng(0))
+        f = fit_expansion(
+            kernel,
+            states.reshape(-1, 2),
+            2.0 * actions.reshape(-1, 1),
+            max_centres=budget,
+            rng=np.random.default_rng(0),
+        )
         fitted = episode_returns(ClippedMean(f, low, high), envs, args.episodes, 1.0, EVAL_SEED)[:, 0]
         print(summary(f"KMP fit of the DP policy, {f.n_centres} centres", fitted, dp))
 

@@ -27,8 +27,8 @@ Usage::
 import argparse
 import itertools
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import gymnasium as gym
 import numpy as np
@@ -112,9 +112,9 @@ def interpolation_matrix(points: np.ndarray, axes: list, periodic: list) -> spar
     """
     n, d = points.shape
     sizes = [len(ax) for ax in axes]
-    strides = np.cumprod([1] + sizes[::-1])[:-1][::-1]
+    strides = np.cumprod([1, *sizes[::-1]])[:-1][::-1]
     lower, upper, frac = [], [], []
-    for j, (ax, wraps) in enumerate(zip(axes, periodic)):
+    for j, (ax, wraps) in enumerate(zip(axes, periodic, strict=True)):
         u = (points[:, j] - ax[0]) / (ax[1] - ax[0])
         if wraps:
             i = np.floor(u)
@@ -151,10 +151,12 @@ def transition_matrix(problem: Problem) -> sparse.csr_matrix:
         nxt = problem.step(states, a, problem.noise_nodes).reshape(-1, states.shape[1])
         weights = interpolation_matrix(nxt, problem.axes, problem.periodic).tocoo()
         k = weights.row // n_states
-        blocks.append(sparse.csr_matrix(
-            (weights.data * problem.noise_weights[k], (weights.row % n_states, weights.col)),
-            shape=(n_states, n_states),
-        ))
+        blocks.append(
+            sparse.csr_matrix(
+                (weights.data * problem.noise_weights[k], (weights.row % n_states, weights.col)),
+                shape=(n_states, n_states),
+            )
+        )
     return sparse.vstack(blocks, format="csr")
 
 
@@ -250,8 +252,9 @@ def mountain_car_problem(grid: int, n_actions: int, n_noise: int) -> Problem:
     nodes, weights = gauss_hermite(n_noise, 2)
 
     def step(states, a, noise):
-        x, v = mountain_car_dynamics(states[None, :, 0], states[None, :, 1], a,
-                                     std * noise[:, :1], std * noise[:, 1:2], **p)
+        x, v = mountain_car_dynamics(
+            states[None, :, 0], states[None, :, 1], a, std * noise[:, :1], std * noise[:, 1:2], **p
+        )
         return np.stack([x, v], axis=-1)
 
     return Problem(
@@ -301,8 +304,14 @@ def solve(name: str, grid: int, n_actions: int, n_noise: int, episodes: int, see
     start = time.perf_counter()
     problem = BUILDERS[name](grid, n_actions, n_noise)
     transitions = transition_matrix(problem)
-    result = {"name": name, "grid": grid, "actions": n_actions, "noise_nodes": len(problem.noise_weights),
-              "states": len(problem.states), "build_s": time.perf_counter() - start}
+    result = {
+        "name": name,
+        "grid": grid,
+        "actions": n_actions,
+        "noise_nodes": len(problem.noise_weights),
+        "states": len(problem.states),
+        "build_s": time.perf_counter() - start,
+    }
     for label, gamma in (("undiscounted", 1.0), ("discounted", GAMMA)):
         t0 = time.perf_counter()
         values = value_iteration(problem, transitions, gamma)
@@ -319,9 +328,11 @@ def solve(name: str, grid: int, n_actions: int, n_noise: int, episodes: int, see
 
 def report(result: dict) -> None:
     """Print one environment's figures."""
-    print(f"{result['name']}: grid {result['grid']} per dim ({result['states']} states), "
-          f"{result['actions']} actions, {result['noise_nodes']} noise nodes; "
-          f"transition matrix built in {result['build_s']:.1f} s")
+    print(
+        f"{result['name']}: grid {result['grid']} per dim ({result['states']} states), "
+        f"{result['actions']} actions, {result['noise_nodes']} noise nodes; "
+        f"transition matrix built in {result['build_s']:.1f} s"
+    )
     for label in ("undiscounted", "discounted"):
         line = f"  {label:>12} optimum (DP) {result[label]:8.3f}   [{result[f'{label}_dp_s']:.1f} s]"
         if f"{label}_greedy" in result:
@@ -337,8 +348,12 @@ def main() -> None:
     parser.add_argument("--grid", type=int, help="grid nodes per state dimension (default: per env, see DEFAULTS)")
     parser.add_argument("--actions", type=int, help="number of evenly spaced actions (default: per env)")
     parser.add_argument("--noise-nodes", type=int, help="Gauss-Hermite nodes per noise dimension (default: per env)")
-    parser.add_argument("--episodes", type=int, default=200,
-                        help="episodes of the greedy DP policy run in the real env per optimum (0 to skip)")
+    parser.add_argument(
+        "--episodes",
+        type=int,
+        default=200,
+        help="episodes of the greedy DP policy run in the real env per optimum (0 to skip)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="first seed of the greedy-policy episodes")
     args = parser.parse_args()
     if args.grid is not None and args.grid < 3:
@@ -349,8 +364,16 @@ def main() -> None:
     results = []
     for name in names:
         grid, n_actions, n_noise = DEFAULTS[name]
-        results.append(solve(name, args.grid or grid, args.actions or n_actions, args.noise_nodes or n_noise,
-                             args.episodes, args.seed))
+        results.append(
+            solve(
+                name,
+                args.grid or grid,
+                args.actions or n_actions,
+                args.noise_nodes or n_noise,
+                args.episodes,
+                args.seed,
+            )
+        )
         report(results[-1])
     print(f"total runtime {time.perf_counter() - start:.1f} s\n")
     print("# found optima (expected return from s0; paste where needed)")

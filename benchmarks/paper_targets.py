@@ -54,7 +54,8 @@ def dp_reference(env_id: str, n_episodes: int) -> str:
     problem = optimum_dp.BUILDERS[name](*optimum_dp.DEFAULTS[name])
     values = optimum_dp.value_iteration(problem, optimum_dp.transition_matrix(problem), 1.0)
     returns = optimum_dp.greedy_returns(problem, values, 1.0, n_episodes, EVAL_SEED)[:, 0]
-    return f"the DP greedy policy scores {returns.mean():.2f} +- {returns.std(ddof=1) / np.sqrt(n_episodes):.2f} on the same {n_episodes} episodes"
+    se = returns.std(ddof=1) / np.sqrt(n_episodes)
+    return f"the DP greedy policy scores {returns.mean():.2f} +- {se:.2f} on the same {n_episodes} episodes"
 
 
 def runs_of(results: Path, env_id: str, algo: str) -> list[Run]:
@@ -73,14 +74,19 @@ def verdict(env_id: str, results: Path) -> str:
     share = ""
     if kind == "steps_to_fraction":
         share = f" = {np.median(finals) / REFERENCE_OPTIMA[env_id]['undiscounted']:.0%} of the optimum"
-    head = f"{env_id}: {len(runs)} seeds, final return {np.median(finals):.2f} (median{share}), discounted {np.median(disc):.2f}"
+    head = (
+        f"{env_id}: {len(runs)} seeds, final return {np.median(finals):.2f} (median{share}), "
+        f"discounted {np.median(disc):.2f}"
+    )
     if kind == "steps_to_fraction":
         optimum = REFERENCE_OPTIMA[env_id]["undiscounted"]
         reached = [run.curve.steps_to(value * optimum) for run in runs]
         steps = np.median([np.inf if r is None else r for r in reached])
         ok = steps <= budget
-        line = (f"{head}; median steps to {value:.0%} of {optimum}: "
-                f"{steps:.0f} (target <= {budget}): {'PASS' if ok else 'FAIL'}")
+        line = (
+            f"{head}; median steps to {value:.0%} of {optimum}: "
+            f"{steps:.0f} (target <= {budget}): {'PASS' if ok else 'FAIL'}"
+        )
         if env_id in EVAL_EPISODES:
             n_eval = EVAL_EPISODES[env_id]
             line += f"\n    ({n_eval} evaluation episodes per point; {dp_reference(env_id, n_eval)})"
@@ -102,8 +108,12 @@ def main() -> None:
     parser.add_argument("--envs", default="toy,mountaincar,pendulum,quadcopter")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--results", default="results/paper_targets")
-    parser.add_argument("--eval-episodes", type=int, default=None,
-                        help=f"evaluation episodes per point (default: {EVAL_EPISODES}, else {DEFAULT_EVAL_EPISODES})")
+    parser.add_argument(
+        "--eval-episodes",
+        type=int,
+        default=None,
+        help=f"evaluation episodes per point (default: {EVAL_EPISODES}, else {DEFAULT_EVAL_EPISODES})",
+    )
     parser.add_argument("--evals", type=int, default=20, help="evaluation points per run")
     parser.add_argument("--quadcopter-steps", type=int, default=100_000, help="the quadcopter race's budget")
     parser.add_argument("--engine", default="process")
@@ -115,9 +125,15 @@ def main() -> None:
         for env_id in env_ids:
             algos = ["rkhs_ac", "ppo", "sac"] if env_id == "rkhs/Quadcopter-v0" else ["rkhs_ac"]
             budget = args.quadcopter_steps if env_id == "rkhs/Quadcopter-v0" else TARGETS[env_id][2]
-            jobs = env_grid([env_id], [(algo, CONFIG_SET) for algo in algos], args.seeds, default_config_dir(),
-                            timesteps=budget, eval_every=max(1, budget // args.evals),
-                            eval_episodes=args.eval_episodes or EVAL_EPISODES.get(env_id, DEFAULT_EVAL_EPISODES))
+            jobs = env_grid(
+                [env_id],
+                [(algo, CONFIG_SET) for algo in algos],
+                args.seeds,
+                default_config_dir(),
+                timesteps=budget,
+                eval_every=max(1, budget // args.evals),
+                eval_episodes=args.eval_episodes or EVAL_EPISODES.get(env_id, DEFAULT_EVAL_EPISODES),
+            )
             run_sweep(jobs, results, engine=args.engine)
     print()
     for env_id in TARGETS:

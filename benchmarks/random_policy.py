@@ -1,6 +1,6 @@
 """Mean return of a uniformly random policy on each rkhs/* environment (a floor for every learner).
 
-    python benchmarks/random_policy.py --episodes 100
+python benchmarks/random_policy.py --episodes 100
 """
 
 import argparse

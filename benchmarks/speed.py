@@ -82,7 +82,13 @@ def kmp_time(n_points: int, repeats: int = 3) -> float:
     X = rng.uniform(-2, 2, (n_points, 4))
     true = KernelExpansion(kernel, rng.uniform(-2, 2, (300, 4)), rng.normal(size=(300, 3)))
     Y = true(X)
-    return best_time(lambda: fit_expansion(kernel, X, Y, max_centres=100, max_points=None, max_candidates=1000, rng=np.random.default_rng(1)), repeats, 1)
+    return best_time(
+        lambda: fit_expansion(
+            kernel, X, Y, max_centres=100, max_points=None, max_candidates=1000, rng=np.random.default_rng(1)
+        ),
+        repeats,
+        1,
+    )
 
 
 def main() -> None:
@@ -93,17 +99,25 @@ def main() -> None:
 
     t_rkhs, t_ppo = predict_latency()
     ratio = t_rkhs / t_ppo
-    print(f"1. predict latency (1 obs, 13-D quadcopter obs, 100 centres): RKHS {t_rkhs * 1e6:.1f} us, PPO {t_ppo * 1e6:.1f} us, "
-          f"ratio {ratio:.2f} (target <= 0.3): {'PASS' if ratio <= 0.3 else 'FAIL'}")
+    print(
+        f"1. predict latency (1 obs, 13-D quadcopter obs, 100 centres): RKHS {t_rkhs * 1e6:.1f} us, PPO "
+        f"{t_ppo * 1e6:.1f} us, "
+        f"ratio {ratio:.2f} (target <= 0.3): {'PASS' if ratio <= 0.3 else 'FAIL'}"
+    )
     for env_id, steps in (("rkhs/Toy-v0", args.toy_steps), ("rkhs/PendulumSwingup-v0", args.pendulum_steps)):
         f_rkhs, f_ppo = throughput(env_id, steps)
         ratio = f_rkhs / f_ppo
-        print(f"2. training throughput on {env_id} ({steps} steps, updates included): RKHS {f_rkhs:.0f} steps/s, "
-              f"PPO {f_ppo:.0f} steps/s, ratio {ratio:.2f} (target >= 1): {'PASS' if ratio >= 1 else 'FAIL'}")
+        print(
+            f"2. training throughput on {env_id} ({steps} steps, updates included): RKHS {f_rkhs:.0f} steps/s, "
+            f"PPO {f_ppo:.0f} steps/s, ratio {ratio:.2f} (target >= 1): {'PASS' if ratio >= 1 else 'FAIL'}"
+        )
     times = {n: kmp_time(n) for n in (1000, 4000, 16000)}
     r1, r2 = times[4000] / times[1000], times[16000] / times[4000]
-    print(f"3. KMP (100 centres, m=3, 1000 candidates): N=1k {times[1000]:.3f} s, 4k {times[4000]:.3f} s, 16k {times[16000]:.3f} s; "
-          f"time(4N)/time(N) = {r1:.2f}, {r2:.2f} (target <= 5): {'PASS' if max(r1, r2) <= 5 else 'FAIL'}")
+    print(
+        f"3. KMP (100 centres, m=3, 1000 candidates): N=1k {times[1000]:.3f} s, 4k {times[4000]:.3f} s, 16k "
+        f"{times[16000]:.3f} s; "
+        f"time(4N)/time(N) = {r1:.2f}, {r2:.2f} (target <= 5): {'PASS' if max(r1, r2) <= 5 else 'FAIL'}"
+    )
     print("4. peak memory over a 1M-step Toy run: python benchmarks/long_run.py --timesteps 1000000")
 
 

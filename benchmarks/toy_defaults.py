@@ -39,23 +39,38 @@ def main() -> None:
     args = parser.parse_args()
 
     jobs = env_grid(
-        [ENV], [("rkhs_ac", "defaults")], args.seeds, default_config_dir(), timesteps=args.timesteps,
-        eval_every=args.eval_every, eval_episodes=args.eval_episodes, eval_seeding="per_seed",
+        [ENV],
+        [("rkhs_ac", "defaults")],
+        args.seeds,
+        default_config_dir(),
+        timesteps=args.timesteps,
+        eval_every=args.eval_every,
+        eval_episodes=args.eval_episodes,
+        eval_seeding="per_seed",
     )
     run_sweep(jobs, args.results, workers=args.workers, log=lambda line: None)
     runs = [read_run(job.csv_path(args.results)) for job in jobs]
 
     optimum, threshold, dp = args.optimum, args.target * args.optimum, REFERENCE_OPTIMA[ENV]
     print(f"{ENV}: RKHSActorCritic defaults, {args.seeds} seeds, {args.timesteps} env steps each")
-    print(f"optimum {optimum} (fine-grid DP: {dp['undiscounted']} undiscounted, {dp['discounted']} discounted); target {threshold:.2f}\n")
-    print(f"{'seed':>4} {'steps to ' + format(args.target, '.0%'):>13} {'final undisc.':>14} {'final disc.':>12} {'% opt':>7} {'seconds':>8}")
+    print(
+        f"optimum {optimum} (fine-grid DP: {dp['undiscounted']} undiscounted, {dp['discounted']} discounted); "
+        f"target {threshold:.2f}\n"
+    )
+    print(
+        f"{'seed':>4} {'steps to ' + format(args.target, '.0%'):>13} {'final undisc.':>14} {'final disc.':>12} "
+        f"{'% opt':>7} {'seconds':>8}"
+    )
     rows = []
     for run in runs:
         curve = run.curve
         reached = curve.steps_to(threshold)
-        rows.append((np.inf if reached is None else reached, curve.undiscounted[-1], curve.discounted[-1], curve.seconds[-1]))
+        rows.append(
+            (np.inf if reached is None else reached, curve.undiscounted[-1], curve.discounted[-1], curve.seconds[-1])
+        )
         print(
-            f"{run.seed:>4} {str(reached) if reached is not None else 'not reached':>13} {curve.undiscounted[-1]:>14.2f} "
+            f"{run.seed:>4} {str(reached) if reached is not None else 'not reached':>13} "
+            f"{curve.undiscounted[-1]:>14.2f} "
             f"{curve.discounted[-1]:>12.2f} {curve.undiscounted[-1] / optimum:>7.1%} {curve.seconds[-1]:>8.1f}"
         )
     med = np.median(np.array(rows), axis=0)

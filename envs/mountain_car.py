@@ -4,7 +4,7 @@ This is Lever & Stafford's variant (noisy, explicit update, Gaussian-bump reward
 not Gymnasium's ``MountainCarContinuous``.
 """
 
-from typing import Any, Optional
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -128,10 +128,12 @@ class MountainCarEnv(gym.Env):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+    observation_space: spaces.Box
+    action_space: spaces.Box
 
     def __init__(
         self,
-        render_mode: Optional[str] = None,
+        render_mode: str | None = None,
         x_min: float = -1.2,
         x_max: float = 0.7,
         v_max: float = 0.07,
@@ -170,9 +172,15 @@ class MountainCarEnv(gym.Env):
         self.action_bound = float(action_bound)
         self.noise_std = float(noise_std)
         #: keyword arguments of :func:`mountain_car_dynamics` and :func:`mountain_car_reward` for this instance
-        self.dynamics_params = {"x_min": float(x_min), "x_max": float(x_max), "v_max": float(v_max),
-                                "force": float(force), "gravity": float(gravity), "hill_freq": float(hill_freq),
-                                "velocity_noise_scale": float(velocity_noise_scale)}
+        self.dynamics_params: dict[str, Any] = {
+            "x_min": float(x_min),
+            "x_max": float(x_max),
+            "v_max": float(v_max),
+            "force": float(force),
+            "gravity": float(gravity),
+            "hill_freq": float(hill_freq),
+            "velocity_noise_scale": float(velocity_noise_scale),
+        }
         self.reward_params = {"target": float(target), "reward_width": float(reward_width)}
 
         self.action_space = spaces.Box(-self.action_bound, self.action_bound, shape=(1,), dtype=np.float32)
@@ -188,7 +196,7 @@ class MountainCarEnv(gym.Env):
     def _get_obs(self) -> np.ndarray:
         return self.state.astype(np.float32)
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Start from s0, or from ``options["state"]`` when given.
 
         :param seed: seed for ``self.np_random``
@@ -211,7 +219,7 @@ class MountainCarEnv(gym.Env):
         self.state = np.array(mountain_car_dynamics(x, v, a, eps1, eps2, **self.dynamics_params))
         return self._get_obs(), reward, False, False, {}
 
-    def render(self) -> Optional[np.ndarray]:
+    def render(self) -> np.ndarray | None:
         """A (300, 450, 3) uint8 frame: the hill, the target flag (green) and the car (red)."""
         if self.render_mode is None:
             gym.logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'.")
@@ -224,8 +232,12 @@ class MountainCarEnv(gym.Env):
         canvas.polyline(hill, (0, 0, 0), width=2)
         target = self.reward_params["target"]
         flag_base = np.sin(p["hill_freq"] * target)
-        canvas.line(canvas.to_pixels(target, flag_base, x_range, y_range),
-                    canvas.to_pixels(target, flag_base + 0.3, x_range, y_range), (0, 160, 0), width=2)
+        canvas.line(
+            canvas.to_pixels(target, flag_base, x_range, y_range),
+            canvas.to_pixels(target, flag_base + 0.3, x_range, y_range),
+            (0, 160, 0),
+            width=2,
+        )
         x = float(self.state[0])
         canvas.circle(canvas.to_pixels(x, np.sin(p["hill_freq"] * x) + 0.08, x_range, y_range), 9, (200, 0, 0))
         return canvas.get()

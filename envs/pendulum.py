@@ -1,6 +1,6 @@
 """The paper's pendulum swing-up: a torque-limited point-mass pendulum, noisy, rewarded upright."""
 
-from typing import Any, Optional
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -159,10 +159,12 @@ class PendulumSwingupEnv(gym.Env):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    observation_space: spaces.Box
+    action_space: spaces.Box
 
     def __init__(
         self,
-        render_mode: Optional[str] = None,
+        render_mode: str | None = None,
         max_torque: float = 3.0,
         max_speed: float = 4.0 * np.pi,
         dt: float = 0.05,
@@ -205,10 +207,17 @@ class PendulumSwingupEnv(gym.Env):
         self.max_torque = float(max_torque)
         self.noise_std = float(noise_std)
         #: keyword arguments of :func:`pendulum_dynamics` for this instance
-        self.dynamics_params = {"dt": float(dt), "n_substeps": int(n_substeps), "mass": float(mass),
-                                "length": float(length), "g": float(g), "friction": float(friction),
-                                "max_speed": float(max_speed), "velocity_noise_scale": float(velocity_noise_scale),
-                                "integrator": integrator}
+        self.dynamics_params: dict[str, Any] = {
+            "dt": float(dt),
+            "n_substeps": int(n_substeps),
+            "mass": float(mass),
+            "length": float(length),
+            "g": float(g),
+            "friction": float(friction),
+            "max_speed": float(max_speed),
+            "velocity_noise_scale": float(velocity_noise_scale),
+            "integrator": integrator,
+        }
 
         self.action_space = spaces.Box(-self.max_torque, self.max_torque, shape=(1,), dtype=np.float32)
         #: the exact (float64) state bounds; theta is kept in [-pi, pi), observations are the float32 image
@@ -228,7 +237,7 @@ class PendulumSwingupEnv(gym.Env):
     def _get_obs(self) -> np.ndarray:
         return self.state.astype(np.float32)
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Start from s0, or from ``options["state"]`` when given.
 
         :param seed: seed for ``self.np_random``
@@ -251,7 +260,7 @@ class PendulumSwingupEnv(gym.Env):
         self.state = np.array(pendulum_dynamics(theta, omega, u, eps, **self.dynamics_params))
         return self._get_obs(), reward, False, False, {}
 
-    def render(self) -> Optional[np.ndarray]:
+    def render(self) -> np.ndarray | None:
         """A (300, 300, 3) uint8 frame: the rod (red) from the pivot (black), upright pointing up."""
         if self.render_mode is None:
             gym.logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'.")

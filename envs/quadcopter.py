@@ -4,7 +4,8 @@ The dynamics are the pure functions of :mod:`sb3_rkhs.envs.quadcopter_dynamics`;
 Gymnasium wrapper (SPEC.md section 3, "Quadcopter").
 """
 
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -128,11 +129,13 @@ class QuadcopterEnv(gym.Env):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    observation_space: spaces.Box
+    action_space: spaces.Box
 
     def __init__(
         self,
-        render_mode: Optional[str] = None,
-        noise_std: Union[float, Sequence[float]] = 0.2,
+        render_mode: str | None = None,
+        noise_std: float | Sequence[float] = 0.2,
         target: Sequence[float] = (2.0, 2.0, -12.0),
         reward_sigma: float = 1.0,
         start_position: Sequence[float] = (0.0, 0.0, -10.0),
@@ -144,7 +147,7 @@ class QuadcopterEnv(gym.Env):
         rate_limit: float = 3.0,
         position_bound: float = 50.0,
         thrust_bound: float = 40.0,
-        params: Optional[Union[QuadcopterParams, Mapping[str, float]]] = None,
+        params: QuadcopterParams | Mapping[str, float] | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             modes = self.metadata["render_modes"]
@@ -197,15 +200,15 @@ class QuadcopterEnv(gym.Env):
 
         self.state = hover_state(self.start_position, self.params)
         self.pid_state = initial_pid_state()
-        self._trail: List[np.ndarray] = []
+        self._trail: list[np.ndarray] = []
 
     def _obs(self) -> np.ndarray:
         """The state as a float32 observation, clipped into the observation space."""
         return np.clip(self.state, self.observation_space.low, self.observation_space.high).astype(np.float32)
 
     def reset(
-        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
-    ) -> Tuple[np.ndarray, Dict[str, Any]]:
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start a new episode in hover near ``start_position``.
 
         :param seed: seeds ``self.np_random``
@@ -219,10 +222,10 @@ class QuadcopterEnv(gym.Env):
         self._trail = [position.copy()]
         return self._obs(), self._info()
 
-    def _info(self) -> Dict[str, Any]:
+    def _info(self) -> dict[str, Any]:
         return {"distance_to_target": float(np.linalg.norm(self.target - self.state[0:3]))}
 
-    def step(self, action: np.ndarray) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Hold the desired velocity ``action`` for ``ticks_per_step`` PID ticks.
 
         :param action: desired NED velocity (m/s), shape (3,); clipped to the action box
@@ -245,7 +248,7 @@ class QuadcopterEnv(gym.Env):
             self._trail.append(self.state[0:3].copy())
         return self._obs(), reward, terminated, False, self._info()
 
-    def render(self) -> Optional[np.ndarray]:
+    def render(self) -> np.ndarray | None:
         """A (250, 500, 3) uint8 frame: a top view (north up, east right) on the left and a side view
         (north right, altitude up) on the right. The target is the red disc, the start the grey dot,
         the flown path the blue line, and the airframe is drawn as its arms (rotated by ψ) in the
@@ -260,17 +263,16 @@ class QuadcopterEnv(gym.Env):
             return None
         theta, psi = self.state[4:6]
         # (horizontal, vertical) world coordinates: top view (east, north), side view (north, -down)
-        top = self._panel(lambda pos: np.stack([pos[..., 1], pos[..., 0]], axis=-1),
-                          [(np.sin(psi + d), np.cos(psi + d)) for d in (np.pi / 4, -np.pi / 4)])
-        side = self._panel(lambda pos: np.stack([pos[..., 0], -pos[..., 2]], axis=-1),
-                           [(np.cos(theta), np.sin(theta))])
+        top = self._panel(
+            lambda pos: np.stack([pos[..., 1], pos[..., 0]], axis=-1),
+            [(np.sin(psi + d), np.cos(psi + d)) for d in (np.pi / 4, -np.pi / 4)],
+        )
+        side = self._panel(lambda pos: np.stack([pos[..., 0], -pos[..., 2]], axis=-1), [(np.cos(theta), np.sin(theta))])
         frame = np.concatenate([top, side], axis=1)
         frame[:, _PANEL - 1 : _PANEL + 1] = 0
         return frame
 
-    def _panel(
-        self, project: Callable[[np.ndarray], np.ndarray], arms: List[Tuple[float, float]]
-    ) -> np.ndarray:
+    def _panel(self, project: Callable[[np.ndarray], np.ndarray], arms: list[tuple[float, float]]) -> np.ndarray:
         """One square view, centred between the start and the target.
 
         :param project: maps (..., 3) NED positions to (..., 2) panel coordinates (m), vertical up
@@ -281,7 +283,7 @@ class QuadcopterEnv(gym.Env):
         half = 0.5 * float(np.max(np.abs(self.target - self.start_position))) + 5.0
         h_range, v_range = (centre[0] - half, centre[0] + half), (centre[1] - half, centre[1] + half)
 
-        def to_px(point: np.ndarray) -> Tuple[float, float]:
+        def to_px(point: np.ndarray) -> tuple[float, float]:
             return canvas.to_pixels(point[0], point[1], h_range, v_range)
 
         for frac in np.linspace(0.0, 1.0, 5) * (_PANEL - 1):

@@ -11,8 +11,9 @@ identified from flight data) with the ``VelocityPID.m`` controller on top, as wr
 SPEC.md section 3. Wind and turbulence are off.
 """
 
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
-from typing import Mapping, Optional, Tuple, Union
+from typing import Any, Union
 
 import numpy as np
 
@@ -89,9 +90,9 @@ class QuadcopterParams:
     dt: float = 0.02
     max_angular_rate: float = float(np.deg2rad(150.0))
     low_throttle_limit: float = 300.0
-    control_low: Tuple[float, ...] = (-0.9, -0.9, 0.0, -4.5, 9.0)
-    control_high: Tuple[float, ...] = (0.9, 0.9, 1.0, 4.5, 12.0)
-    control_scale: Tuple[float, ...] = (-2291.83, -2291.83, 4097.0, -460.372, 1.0)
+    control_low: tuple[float, ...] = (-0.9, -0.9, 0.0, -4.5, 9.0)
+    control_high: tuple[float, ...] = (0.9, 0.9, 1.0, 4.5, 12.0)
+    control_scale: tuple[float, ...] = (-2291.83, -2291.83, 4097.0, -460.372, 1.0)
     kvp: float = 0.25
     kvi: float = 0.003
     kvd: float = 0.05
@@ -116,9 +117,7 @@ class QuadcopterParams:
             raise ValueError(f"dt and mass must be positive, got dt={self.dt}, mass={self.mass}")
 
     @classmethod
-    def make(
-        cls, params: Optional[Union["QuadcopterParams", Mapping[str, float]]] = None
-    ) -> "QuadcopterParams":
+    def make(cls, params: Union["QuadcopterParams", Mapping[str, Any]] | None = None) -> "QuadcopterParams":
         """Build parameters from ``None`` (the defaults), an instance, or a mapping of overrides.
 
         :param params: overrides by field name, e.g. ``{"mass": 1.7}`` (as an rl-zoo YAML would give)
@@ -126,12 +125,13 @@ class QuadcopterParams:
         """
         if params is None:
             return cls()
-        if isinstance(params, cls):
+        if isinstance(params, QuadcopterParams):
             return params
-        unknown = set(params) - {f.name for f in fields(cls)}
+        overrides: dict[str, Any] = dict(params)
+        unknown = set(overrides) - {f.name for f in fields(cls)}
         if unknown:
             raise ValueError(f"unknown quadcopter parameters: {sorted(unknown)}")
-        return replace(cls(), **dict(params))
+        return replace(cls(), **overrides)
 
 
 DEFAULT_PARAMS = QuadcopterParams()
@@ -191,15 +191,15 @@ def hover_state(position: np.ndarray, params: QuadcopterParams = DEFAULT_PARAMS)
     :return: (..., 13) states
     """
     position = np.asarray(position, dtype=np.float64)
-    X = np.zeros(position.shape[:-1] + (len(STATE_LABELS),))
+    X = np.zeros((*position.shape[:-1], len(STATE_LABELS)))
     X[..., 0:3] = position
     X[..., 12] = params.mass * params.g
     return X
 
 
-def initial_pid_state(batch_shape: Tuple[int, ...] = ()) -> np.ndarray:
+def initial_pid_state(batch_shape: tuple[int, ...] = ()) -> np.ndarray:
     """A fresh PID state (zero integrators and zero previous errors) of shape ``batch_shape + (6,)``."""
-    return np.zeros(tuple(batch_shape) + (len(PID_STATE_LABELS),))
+    return np.zeros((*tuple(batch_shape), len(PID_STATE_LABELS)))
 
 
 def pelican_derivatives(
@@ -254,9 +254,7 @@ def pelican_derivatives(
     dv = -r * u + p * w + gb[..., 1] + params.kuv * v
     dw = -p * v + q * u + gb[..., 2] - (F + dthrust * dt) / params.mass + params.kw * w
 
-    dX = np.concatenate(
-        [dpos, np.stack([dphi, dtheta, dpsi, du, dv, dw, dp, dq, dr, dthrust], axis=-1)], axis=-1
-    )
+    dX = np.concatenate([dpos, np.stack([dphi, dtheta, dpsi, du, dv, dw, dp, dq, dr, dthrust], axis=-1)], axis=-1)
     dX[..., 6:12] += noise
     return dX
 
@@ -280,7 +278,7 @@ def pelican_step(
 
 def pid_control(
     X: np.ndarray, v_des: np.ndarray, pid_state: np.ndarray, params: QuadcopterParams = DEFAULT_PARAMS
-) -> Tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray]:
     """One tick of the velocity PID (``VelocityPID.m``): a NED velocity command to Pelican controls.
 
     The body-frame target vt = D·v_des is clipped to ``±max_velocity`` per component. The errors
@@ -320,7 +318,7 @@ def mdp_step(
     v_des: np.ndarray,
     noise_sequence: np.ndarray,
     params: QuadcopterParams = DEFAULT_PARAMS,
-) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Hold the velocity command for one PID tick per noise vector: PID, then one Heun step, per tick.
 
     :param X: (..., 13) plant states

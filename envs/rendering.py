@@ -4,11 +4,12 @@ Every primitive is vectorised over the pixels of its bounding box. Coordinates a
 x to the right and y downwards, as in image arrays; :meth:`Canvas.to_pixels` maps world coordinates.
 """
 
-from typing import Sequence, Tuple
+import itertools
+from collections.abc import Sequence
 
 import numpy as np
 
-Color = Tuple[int, int, int]
+Color = tuple[int, int, int]
 
 
 class Canvas:
@@ -26,8 +27,8 @@ class Canvas:
         self.frame[...] = np.asarray(background, dtype=np.uint8)
 
     def to_pixels(
-        self, x: float, y: float, x_range: Tuple[float, float], y_range: Tuple[float, float]
-    ) -> Tuple[float, float]:
+        self, x: float, y: float, x_range: tuple[float, float], y_range: tuple[float, float]
+    ) -> tuple[float, float]:
         """Map world point (x, y) to pixels, with y up in the world and down in the frame.
 
         :param x: world x
@@ -51,8 +52,9 @@ class Canvas:
     def line(self, p0: Sequence[float], p1: Sequence[float], color: Color, width: float = 2.0) -> None:
         """Draw a thick segment from ``p0`` to ``p1`` (pixel coordinates)."""
         half = max(width / 2.0, 0.5)
-        box = self._box(min(p0[0], p1[0]) - half, min(p0[1], p1[1]) - half,
-                        max(p0[0], p1[0]) + half, max(p0[1], p1[1]) + half)
+        box = self._box(
+            min(p0[0], p1[0]) - half, min(p0[1], p1[1]) - half, max(p0[0], p1[0]) + half, max(p0[1], p1[1]) + half
+        )
         if box is None:
             return
         sl, xx, yy = box
@@ -65,7 +67,7 @@ class Canvas:
 
     def polyline(self, points: np.ndarray, color: Color, width: float = 2.0) -> None:
         """Draw consecutive segments through ``points`` (k x 2 pixel coordinates)."""
-        for p0, p1 in zip(points[:-1], points[1:]):
+        for p0, p1 in itertools.pairwise(points):
             self.line(p0, p1, color, width)
 
     def circle(self, center: Sequence[float], radius: float, color: Color) -> None:

@@ -1,6 +1,6 @@
 """The paper's one-dimensional toy task: walk from 0 to the target at 3 under Gaussian noise."""
 
-from typing import Any, Optional
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -86,10 +86,12 @@ class ToyEnv(gym.Env):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
+    observation_space: spaces.Box
+    action_space: spaces.Box
 
     def __init__(
         self,
-        render_mode: Optional[str] = None,
+        render_mode: str | None = None,
         state_low: float = -4.0,
         state_high: float = 4.0,
         action_bound: float = 1.0,
@@ -121,8 +123,11 @@ class ToyEnv(gym.Env):
         self.action_bound = float(action_bound)
         self.noise_std = float(noise_std)
         #: keyword arguments of :func:`toy_dynamics` and :func:`toy_reward` for this instance
-        self.dynamics_params = {"state_low": float(state_low), "state_high": float(state_high),
-                                "reset_state": float(reset_state)}
+        self.dynamics_params: dict[str, Any] = {
+            "state_low": float(state_low),
+            "state_high": float(state_high),
+            "reset_state": float(reset_state),
+        }
         self.reward_params = {"target": float(target)}
 
         self.action_space = spaces.Box(-self.action_bound, self.action_bound, shape=(1,), dtype=np.float32)
@@ -137,7 +142,7 @@ class ToyEnv(gym.Env):
     def _get_obs(self) -> np.ndarray:
         return self.state.astype(np.float32)
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Start from s0, or from ``options["state"]`` when given.
 
         :param seed: seed for ``self.np_random``
@@ -159,7 +164,7 @@ class ToyEnv(gym.Env):
         self.state = toy_dynamics(self.state, a, eps, **self.dynamics_params)
         return self._get_obs(), reward, False, False, {}
 
-    def render(self) -> Optional[np.ndarray]:
+    def render(self) -> np.ndarray | None:
         """An (80, 400, 3) uint8 frame: the segment, the target (green tick) and the state (red dot)."""
         if self.render_mode is None:
             gym.logger.warn("render() was called without a render_mode; make the env with render_mode='rgb_array'.")
@@ -167,10 +172,18 @@ class ToyEnv(gym.Env):
         low, high = self.dynamics_params["state_low"], self.dynamics_params["state_high"]
         x_range, y_range = (low - 0.25, high + 0.25), (-1.0, 1.0)
         canvas = Canvas(400, 80)
-        canvas.line(canvas.to_pixels(low, 0.0, x_range, y_range), canvas.to_pixels(high, 0.0, x_range, y_range),
-                    (0, 0, 0), width=2)
+        canvas.line(
+            canvas.to_pixels(low, 0.0, x_range, y_range),
+            canvas.to_pixels(high, 0.0, x_range, y_range),
+            (0, 0, 0),
+            width=2,
+        )
         target = self.reward_params["target"]
-        canvas.line(canvas.to_pixels(target, -0.6, x_range, y_range), canvas.to_pixels(target, 0.6, x_range, y_range),
-                    (0, 160, 0), width=3)
+        canvas.line(
+            canvas.to_pixels(target, -0.6, x_range, y_range),
+            canvas.to_pixels(target, 0.6, x_range, y_range),
+            (0, 160, 0),
+            width=3,
+        )
         canvas.circle(canvas.to_pixels(float(self.state[0]), 0.0, x_range, y_range), 8, (200, 0, 0))
         return canvas.get()

@@ -16,6 +16,8 @@ except ImportError:  # the repository's envs/ folder becomes sb3_rkhs.envs only 
         "(pip install -e . or make); with a regular install, run Python from outside the repository."
     ) from None
 
+from stable_baselines3.common.base_class import BaseAlgorithm
+
 from sb3_rkhs.comparators import (
     ExpFamilyPolicy,
     ExpFamilyRKHSActorCritic,
@@ -29,7 +31,7 @@ from sb3_rkhs.rkhs_ac import RKHSActorCritic, RKHSPolicy
 __version__ = "0.1.0"
 
 #: every controller of the package by its rl-zoo key (the zoo entry points register these)
-ALGOS = {
+ALGOS: dict[str, type[BaseAlgorithm]] = {
     "rkhs_ac": RKHSActorCritic,
     "para": ParametricActorCritic,
     "nat": NaturalActorCritic,

@@ -39,7 +39,10 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
     :param sampled: the values named as in :func:`sample_rkhs_ac_params` (``trial.params``)
     """
     return {
-        "policy_kwargs": {"bandwidth_scale": float(sampled["bandwidth_scale"]), "sigma_init": float(sampled["sigma_init"])},
+        "policy_kwargs": {
+            "bandwidth_scale": float(sampled["bandwidth_scale"]),
+            "sigma_init": float(sampled["sigma_init"]),
+        },
         "sigma_decay": 1.0 - float(sampled["one_minus_sigma_decay"]),
         "n_episodes": int(sampled["n_episodes"]),
         "max_centres": int(sampled["max_centres"]),

@@ -114,7 +114,9 @@ KERNELS: dict[str, KernelForm] = {
 }
 
 
-def pairwise_kernel(name: str, X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0) -> np.ndarray:
+def pairwise_kernel(
+    name: str, X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0
+) -> np.ndarray:
     """Gram matrix of the kernel ``name`` (see :data:`KERNELS` and the module docstring).
 
     :param name: the kernel's name
@@ -158,10 +160,7 @@ def median_bandwidth(X: np.ndarray, max_points: int = 1000) -> np.ndarray:
     :return: bandwidth array of shape (d,)
     """
     X = check_matrix(X, "X", "(n_samples, n_features)")
-    if X.shape[0] > max_points:
-        sample = X[np.linspace(0, X.shape[0] - 1, max_points).round().astype(np.intp)]
-    else:
-        sample = X
+    sample = X[np.linspace(0, X.shape[0] - 1, max_points).round().astype(np.intp)] if X.shape[0] > max_points else X
     if sample.shape[0] >= 2:
         medians = np.array([np.median(pdist(sample[:, [k]], "cityblock")) for k in range(X.shape[1])])
     else:

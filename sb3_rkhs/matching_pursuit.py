@@ -178,14 +178,18 @@ def matching_pursuit(
             break
         projections = np.ascontiguousarray(residual.T) @ G
         scores = np.where(available, np.einsum("ij,ij->j", projections, projections) / safe_col_sq, -np.inf)
-        stopped = _add_best(fit, G, col_sq, scores, tol, available, dependent)
-        if stopped is not None:
+        reason = _add_best(fit, G, col_sq, scores, tol, available, dependent)
+        if reason is not None:
+            stopped = reason
             break
         coefs = fit.coefs()
         residual = Y - fit.fitted(coefs)
         residual_norms.append(float(np.sum(residual * residual)))
     if dependent:
-        logger.info("matching pursuit excluded %d numerically dependent candidates (duplicate or ill-conditioned columns)", len(dependent))
+        logger.info(
+            "matching pursuit excluded %d numerically dependent candidates (duplicate or ill-conditioned columns)",
+            len(dependent),
+        )
     return MatchingPursuitResult(
         indices=np.asarray(fit.indices, dtype=np.intp),
         coefs=coefs,
@@ -265,6 +269,9 @@ def fit_expansion(
     candidates = candidates[_subsample(candidates.shape[0], max_candidates, rng)]
     if X.shape[0] == 0 or candidates.shape[0] == 0:
         return KernelExpansion.zeros(kernel, X.shape[1])
-    tol = max(check_real("tol", tol, 0.0, expected=NONNEGATIVE), check_real("rel_tol", rel_tol, 0.0, expected=NONNEGATIVE) * float(np.sum(Y * Y)))
+    tol = max(
+        check_real("tol", tol, 0.0, expected=NONNEGATIVE),
+        check_real("rel_tol", rel_tol, 0.0, expected=NONNEGATIVE) * float(np.sum(Y * Y)),
+    )
     result = matching_pursuit(kernel(X, candidates), Y, max_centres, tol=tol, ridge=ridge)
     return KernelExpansion(kernel, candidates[result.indices], result.coefs @ kernel.B_pinv)

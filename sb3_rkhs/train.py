@@ -13,8 +13,8 @@ import gymnasium as gym
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 
-from sb3_rkhs.envs import REFERENCE_OPTIMA, SPEC_OPTIMA
 from sb3_rkhs import RKHSActorCritic
+from sb3_rkhs.envs import REFERENCE_OPTIMA, SPEC_OPTIMA
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -49,7 +49,7 @@ def register() -> None:
     rl_zoo3.ALGOS.update(ALGOS)
     for key, (sampler, converter) in SAMPLERS.items():
         rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[key] = sampler
-        rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[key] = converter
+        rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[key] = converter  # type: ignore[assignment]  # a plain dict of functions
 
 
 def with_default_config(args: list[str]) -> list[str]:

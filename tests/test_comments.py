@@ -31,13 +31,17 @@ def test_blocks_quote_the_runs_and_replace_the_previous_block(tmp_path):
     assert "Median curve: 6.0 at 1k, 12.0 at 2k." in text
 
     config = tmp_path / "para.yml"
-    config.write_text("# header\n\n# hand-written note\nrkhs/Toy-v0:\n  n_episodes: 10\n\nrkhs/Other-v0:\n  n_episodes: 3\n")
+    config.write_text(
+        "# header\n\n# hand-written note\nrkhs/Toy-v0:\n  n_episodes: 10\n\nrkhs/Other-v0:\n  n_episodes: 3\n"
+    )
     before = yaml.safe_load(config.read_text())
     config_curves.write_blocks(config, {"rkhs/Toy-v0": block})
     first = config.read_text()
     assert first.index("# hand-written note") < first.index("# rkhs/Toy-v0 measured") < first.index("rkhs/Toy-v0:\n")
     _run(folder, 1, [2.0, 7.0, 20.0])
-    config_curves.write_blocks(config, {"rkhs/Toy-v0": config_curves.comment("rkhs/Toy-v0", config_curves.read_runs(folder), "here")})
+    config_curves.write_blocks(
+        config, {"rkhs/Toy-v0": config_curves.comment("rkhs/Toy-v0", config_curves.read_runs(folder), "here")}
+    )
     second = config.read_text()
     assert second.count("measured") == 1 and "20.00" in second and "14.00" not in second
     assert "# header" in second and "# hand-written note" in second
@@ -48,6 +52,8 @@ def test_curve_comments_read_the_labelled_runs_and_write_the_set_file(tmp_path):
     _run(tmp_path / "results" / "toy" / "para-paper", 0, [1.0, 16.0])
     config = tmp_path / "para.yml"
     config.write_text("rkhs/Toy-v0:\n  n_episodes: 10\n")
-    text = config_curves.curve_comments(tmp_path / "results", config, "para-paper", ["rkhs/Toy-v0", "rkhs/MountainCar-v0"], write=True)
+    text = config_curves.curve_comments(
+        tmp_path / "results", config, "para-paper", ["rkhs/Toy-v0", "rkhs/MountainCar-v0"], write=True
+    )
     assert "final returns 16.00" in text and "rkhs/MountainCar-v0 measured: no finished run" in text
     assert config.read_text().startswith("# rkhs/Toy-v0 measured")

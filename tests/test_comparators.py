@@ -44,7 +44,9 @@ class Box2Env(gym.Env):
 
     def step(self, action):
         self.t += 1
-        self.s = np.clip(self.s + 0.1 * np.asarray(action) + 0.01 * self.np_random.standard_normal(2), -2, 2).astype(np.float32)
+        self.s = np.clip(self.s + 0.1 * np.asarray(action) + 0.01 * self.np_random.standard_normal(2), -2, 2).astype(
+            np.float32
+        )
         return self.s, float(np.exp(-np.sum(self.s**2))), False, self.t >= 10, {}
 
 
@@ -106,7 +108,9 @@ def test_kernel_centre_gradient_matches_finite_differences(name):
 # ---------------------------------------------------------------------------------------- Para, ParaC, Nat
 def surrogate(model, batch, weights, params: dict) -> float:
     """Σ_t weights_t log π_θ(a_t|s_t), the policy-gradient surrogate, at other parameters."""
-    policy = model.policy.with_parameters(params.get("weights", model.policy.weights), params.get("centres", model.policy.centres))
+    policy = model.policy.with_parameters(
+        params.get("weights", model.policy.weights), params.get("centres", model.policy.centres)
+    )
     return float(weights @ policy.log_prob(batch.observations, batch.actions))
 
 
@@ -120,7 +124,9 @@ def test_para_gradient_in_W_matches_finite_differences_of_the_surrogate():
     np.testing.assert_allclose(direction.weights, numeric, rtol=1e-6, atol=1e-8)
     # and the SPEC's closed form (1/N) Σ_t Â_t φ(s_t) Σ⁻¹(a_t − h(s_t))ᵀ
     phi = model.policy.features(batch.observations)
-    np.testing.assert_allclose(direction.weights, phi.T @ (weights[:, None] * model.policy.score(batch.observations, batch.actions)))
+    np.testing.assert_allclose(
+        direction.weights, phi.T @ (weights[:, None] * model.policy.score(batch.observations, batch.actions))
+    )
 
 
 def test_parac_gradient_in_the_centres_matches_finite_differences_of_the_surrogate():
@@ -132,12 +138,18 @@ def test_parac_gradient_in_the_centres_matches_finite_differences_of_the_surroga
     assert np.max(np.abs(numeric)) > 1e-3  # random initial weights: the centre gradient is not zero
     # the gradient with the centres in bandwidth units: b² ⊙ ∂/∂C
     np.testing.assert_allclose(direction.centres, numeric * model.policy.kernel.bandwidth**2, rtol=1e-5, atol=1e-8)
-    numeric_w = finite_difference(lambda W: surrogate(model, batch, weights, {"weights": W}), model.policy.weights.copy())
+    numeric_w = finite_difference(
+        lambda W: surrogate(model, batch, weights, {"weights": W}), model.policy.weights.copy()
+    )
     np.testing.assert_allclose(direction.weights, numeric_w, rtol=1e-6, atol=1e-8)
 
 
 def test_parac_initial_weights_are_random_from_the_seed_and_para_starts_at_zero():
-    a, b, c = para_model(ParametricCentresActorCritic), para_model(ParametricCentresActorCritic), para_model(ParametricCentresActorCritic, seed=1)
+    a, b, c = (
+        para_model(ParametricCentresActorCritic),
+        para_model(ParametricCentresActorCritic),
+        para_model(ParametricCentresActorCritic, seed=1),
+    )
     assert np.all(a.policy.weights != 0)
     np.testing.assert_array_equal(a.policy.weights, b.policy.weights)
     assert not np.array_equal(a.policy.weights, c.policy.weights)
@@ -149,7 +161,9 @@ def test_parac_with_centres_from_the_first_batch_starts_at_zero_so_that_batch_is
     must treat it as drawn from the policy it improves: the weights start at 0, and the batch's
     log-probabilities under the policy after initialisation are those it was drawn with (h = 0)."""
     for centres, env in (("batch", TOY), ("auto", Box2Env(bounded=False))):
-        model = ParametricCentresActorCritic("ParametricPolicy", env, policy_kwargs={"n_centres": 6, "centres": centres}, n_episodes=2, seed=0)
+        model = ParametricCentresActorCritic(
+            "ParametricPolicy", env, policy_kwargs={"n_centres": 6, "centres": centres}, n_episodes=2, seed=0
+        )
         assert model.policy.centre_mode == "batch" and np.all(model.policy.weights == 0)
         batches = []
         prepare = model._prepare_policy
@@ -161,14 +175,20 @@ def test_parac_with_centres_from_the_first_batch_starts_at_zero_so_that_batch_is
         model._prepare_policy = record
         model.learn(1)
         batch, mean_after_init = batches[0]
-        np.testing.assert_array_equal(mean_after_init, np.broadcast_to(model.policy.action_centre, mean_after_init.shape))
+        np.testing.assert_array_equal(
+            mean_after_init, np.broadcast_to(model.policy.action_centre, mean_after_init.shape)
+        )
         assert np.any(model.policy.weights != 0)  # the first step moved the weights
     model.save(tmp_path / "parac")
     loaded = ParametricCentresActorCritic.load(tmp_path / "parac")
     np.testing.assert_array_equal(loaded.policy.weights, model.policy.weights)
-    with pytest.raises(ValueError, match="init_scale=0.2 needs centres known before the first batch"):
-        ParametricCentresActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 6, "centres": "batch", "init_scale": 0.2})
-    lhs = ParametricCentresActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 6, "centres": "lhs"}, seed=0)
+    with pytest.raises(ValueError, match=r"init_scale=0.2 needs centres known before the first batch"):
+        ParametricCentresActorCritic(
+            "ParametricPolicy", TOY, policy_kwargs={"n_centres": 6, "centres": "batch", "init_scale": 0.2}
+        )
+    lhs = ParametricCentresActorCritic(
+        "ParametricPolicy", TOY, policy_kwargs={"n_centres": 6, "centres": "lhs"}, seed=0
+    )
     assert np.all(lhs.policy.weights != 0)  # centres known at construction: random weights as before
 
 
@@ -205,20 +225,26 @@ def test_nat_direction_equals_inverse_brute_force_fisher_times_gradient(adapt_ce
         for i, xi in enumerate(nodes):
             for j, xj in enumerate(nodes):
                 a = mean + policy.sigma * np.array([xi, xj])
-                g = finite_difference(lambda th: log_pi(th, obs[t], a), theta.copy())
+                g = finite_difference(lambda th, t=t, a=a: log_pi(th, obs[t], a), theta.copy())
                 fisher += node_weights[i] * node_weights[j] * np.outer(g, g)
     fisher /= obs.shape[0]
     np.testing.assert_allclose(model.fisher_matrix(obs), fisher, rtol=1e-5, atol=1e-6 * np.abs(fisher).max())
     if not adapt_centres:  # SPEC's form F = E[φφᵀ] ⊗ Σ⁻¹
         phi = policy.features(obs)
-        np.testing.assert_allclose(fisher, np.kron(phi.T @ phi / obs.shape[0], np.diag(policy.sigma**-2.0)), rtol=1e-5, atol=1e-8)
-    gradient = finite_difference(lambda th: float(weights @ policy_at(policy, th, adapt_centres).log_prob(obs, batch.actions)), theta.copy())
+        np.testing.assert_allclose(
+            fisher, np.kron(phi.T @ phi / obs.shape[0], np.diag(policy.sigma**-2.0)), rtol=1e-5, atol=1e-8
+        )
+    gradient = finite_difference(
+        lambda th: float(weights @ policy_at(policy, th, adapt_centres).log_prob(obs, batch.actions)), theta.copy()
+    )
     ridge = 1e-3 * np.mean(np.diag(fisher))
     expected = np.linalg.solve(fisher + ridge * np.eye(theta.size), gradient)
     direction = model._gradient_direction(batch, weights)
     np.testing.assert_allclose(direction.vector(), expected, rtol=1e-4, atol=1e-6 * np.abs(expected).max())
     # it is not the Euclidean gradient
-    assert not np.allclose(direction.vector() / np.linalg.norm(direction.vector()), gradient / np.linalg.norm(gradient), atol=1e-2)
+    assert not np.allclose(
+        direction.vector() / np.linalg.norm(direction.vector()), gradient / np.linalg.norm(gradient), atol=1e-2
+    )
 
 
 @pytest.mark.parametrize("cls", [ParametricActorCritic, ParametricCentresActorCritic])
@@ -233,8 +259,15 @@ def test_parametric_compatible_gram_is_the_gram_of_the_score_features(cls):
     features = np.zeros((obs.shape[0], theta.size))
     for t in range(obs.shape[0]):
         for k in range(policy.action_dim):
-            features[t] += noise[t, k] * finite_difference(lambda th: policy_at(policy, th, with_centres).mean(obs[t : t + 1])[0, k], theta.copy())
-    np.testing.assert_allclose(model._compatible_gram(batch, model._state_gram(batch.observations)), features @ features.T, rtol=1e-6, atol=1e-8)
+            features[t] += noise[t, k] * finite_difference(
+                lambda th, t=t, k=k: policy_at(policy, th, with_centres).mean(obs[t : t + 1])[0, k], theta.copy()
+            )
+    np.testing.assert_allclose(
+        model._compatible_gram(batch, model._state_gram(batch.observations)),
+        features @ features.T,
+        rtol=1e-6,
+        atol=1e-8,
+    )
 
 
 def test_parac_candidate_log_ratios_are_exact_for_every_step():
@@ -289,7 +322,10 @@ def test_batch_centres_are_states_of_the_first_batch():
 
 
 def test_only_parac_moves_the_centres():
-    para, parac = (cls("ParametricPolicy", TOY, policy_kwargs={"n_centres": 10}, seed=0, n_episodes=4) for cls in (ParametricActorCritic, ParametricCentresActorCritic))
+    para, parac = (
+        cls("ParametricPolicy", TOY, policy_kwargs={"n_centres": 10}, seed=0, n_episodes=4)
+        for cls in (ParametricActorCritic, ParametricCentresActorCritic)
+    )
     start_para, start_parac = para.policy.centres.copy(), parac.policy.centres.copy()
     para.learn(3 * 4 * 20)
     parac.learn(3 * 4 * 20)
@@ -300,7 +336,9 @@ def test_only_parac_moves_the_centres():
 # ---------------------------------------------------------------------------------------- RKHS1
 def rkhs1_model(policy_kwargs=None, **kwargs):
     kwargs = {"max_centres": 10, "seed": 0, "n_episodes": 2, **kwargs}
-    return ExpFamilyRKHSActorCritic("ExpFamilyPolicy", TOY, policy_kwargs={"action_grid": 11, **(policy_kwargs or {})}, **kwargs)
+    return ExpFamilyRKHSActorCritic(
+        "ExpFamilyPolicy", TOY, policy_kwargs={"action_grid": 11, **(policy_kwargs or {})}, **kwargs
+    )
 
 
 def score_expansion(policy, observations, actions, weights) -> KernelExpansion:
@@ -309,10 +347,12 @@ def score_expansion(policy, observations, actions, weights) -> KernelExpansion:
     policy's closed forms are checked against)."""
     n, g = observations.shape[0], policy.grid.shape[0]
     probs = policy.probabilities(observations)
-    centres = np.vstack([
-        np.hstack([observations, actions]),
-        np.hstack([np.repeat(observations, g, axis=0), np.tile(policy.grid, (n, 1))]),
-    ])
+    centres = np.vstack(
+        [
+            np.hstack([observations, actions]),
+            np.hstack([np.repeat(observations, g, axis=0), np.tile(policy.grid, (n, 1))]),
+        ]
+    )
     coefs = np.concatenate([weights, -(weights[:, None] * probs).ravel()])[:, None]
     return KernelExpansion(policy.kernel, centres, coefs)
 
@@ -345,15 +385,24 @@ def brute_force_gradient(policy, obs, actions, weights, query) -> np.ndarray:
     tau = policy.temperature
     values = np.zeros(len(query))
     for t in range(len(obs)):
-        logits = np.array([
-            sum(f.coefs[i, 0] * brute_force_product_kernel(policy, f.centres[i], (obs[t, 0], b)) for i in range(f.n_centres)) / tau
-            for b in policy.grid[:, 0]
-        ])
+        logits = np.array(
+            [
+                sum(
+                    f.coefs[i, 0] * brute_force_product_kernel(policy, f.centres[i], (obs[t, 0], b))
+                    for i in range(f.n_centres)
+                )
+                / tau
+                for b in policy.grid[:, 0]
+            ]
+        )
         p = np.exp(logits - logits.max())
         p /= p.sum()
         for q, point in enumerate(query):
             own = brute_force_product_kernel(policy, (obs[t, 0], actions[t, 0]), point)
-            expected = sum(p[j] * brute_force_product_kernel(policy, (obs[t, 0], b), point) for j, b in enumerate(policy.grid[:, 0]))
+            expected = sum(
+                p[j] * brute_force_product_kernel(policy, (obs[t, 0], b), point)
+                for j, b in enumerate(policy.grid[:, 0])
+            )
             values[q] += weights[t] / tau * (own - expected)
     return values
 
@@ -363,12 +412,19 @@ def test_rkhs1_functional_gradient_matches_brute_force_on_the_action_grid():
     query = np.hstack([rng.uniform(-4, 4, (15, 1)), rng.uniform(-1, 1, (15, 1))])
     expected = brute_force_gradient(policy, obs, actions, weights, query)
     tau = policy.temperature
-    np.testing.assert_allclose(score_expansion(policy, obs, actions, weights / tau)(query)[:, 0], expected, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(
+        score_expansion(policy, obs, actions, weights / tau)(query)[:, 0], expected, rtol=1e-9, atol=1e-12
+    )
     on_grid = np.array([[s, b] for s in obs[:, 0] for b in policy.grid[:, 0]])
     fast = policy.score_values_on_grid(obs, actions, weights / tau, obs).ravel()
-    np.testing.assert_allclose(fast, brute_force_gradient(policy, obs, actions, weights, on_grid), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(
+        fast, brute_force_gradient(policy, obs, actions, weights, on_grid), rtol=1e-9, atol=1e-12
+    )
     # the expectation term matters: without it the values differ
-    no_expectation = sum(weights[t] / tau * np.array([brute_force_product_kernel(policy, (obs[t, 0], actions[t, 0]), p) for p in query]) for t in range(len(obs)))
+    no_expectation = sum(
+        weights[t] / tau * np.array([brute_force_product_kernel(policy, (obs[t, 0], actions[t, 0]), p) for p in query])
+        for t in range(len(obs))
+    )
     assert not np.allclose(no_expectation, expected, atol=1e-3)
     # the algorithm's direction is this gradient, KMP-fitted on the states x grid (exact with a large budget)
     model.grad_max_centres, model.grad_tolerance = 200, 0.0
@@ -403,7 +459,9 @@ def test_rkhs1_candidate_log_ratios_are_exact():
     ratios = model._candidate_log_ratios(make_batch(obs, actions), direction, steps)
     for k, eta in enumerate(steps):
         stepped = policy.with_function(policy.expansion + eta * direction)
-        np.testing.assert_allclose(ratios[k], stepped.log_prob(obs, actions) - policy.log_prob(obs, actions), atol=1e-10)
+        np.testing.assert_allclose(
+            ratios[k], stepped.log_prob(obs, actions) - policy.log_prob(obs, actions), atol=1e-10
+        )
     # the unit step changes the logits by at most one nat on the batch's states x grid
     scale = model._step_scale(direction, make_batch(obs, actions))
     assert np.isclose(np.max(np.abs(policy.grid_values(direction, obs))) / policy.temperature, scale)

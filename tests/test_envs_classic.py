@@ -364,9 +364,15 @@ def test_scalar_action_is_accepted(env_id):
     np.testing.assert_array_equal(env.step(0.5)[0], twin.step(np.array([0.5], dtype=np.float32))[0])
 
 
-@pytest.mark.parametrize("env_id, state", [("rkhs/Toy-v0", [4.5]), ("rkhs/MountainCar-v0", [0.0, 0.1]),
-                                           ("rkhs/PendulumSwingup-v0", [0.0, 13.0]),
-                                           ("rkhs/MountainCar-v0", [0.0])])
+@pytest.mark.parametrize(
+    "env_id, state",
+    [
+        ("rkhs/Toy-v0", [4.5]),
+        ("rkhs/MountainCar-v0", [0.0, 0.1]),
+        ("rkhs/PendulumSwingup-v0", [0.0, 13.0]),
+        ("rkhs/MountainCar-v0", [0.0]),
+    ],
+)
 def test_reset_rejects_a_bad_state_option(env_id, state):
     with pytest.raises(ValueError):
         gym.make(env_id).reset(seed=0, options={"state": state})
@@ -401,11 +407,14 @@ def test_check_state_rejects_out_of_bounds():
 # ----------------------------------------------------------------------------- rendering
 
 
-@pytest.mark.parametrize("env_id, first, second", [
-    ("rkhs/Toy-v0", [0.0], [3.0]),
-    ("rkhs/MountainCar-v0", [-0.5, 0.0], [0.5, 0.0]),
-    ("rkhs/PendulumSwingup-v0", [-math.pi, 0.0], [0.0, 0.0]),
-])
+@pytest.mark.parametrize(
+    "env_id, first, second",
+    [
+        ("rkhs/Toy-v0", [0.0], [3.0]),
+        ("rkhs/MountainCar-v0", [-0.5, 0.0], [0.5, 0.0]),
+        ("rkhs/PendulumSwingup-v0", [-math.pi, 0.0], [0.0, 0.0]),
+    ],
+)
 def test_rgb_array_frames_follow_the_state(env_id, first, second):
     env = gym.make(env_id, render_mode="rgb_array")
     env.reset(seed=0, options={"state": first})

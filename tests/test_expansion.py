@@ -46,7 +46,7 @@ def test_evaluate_matches_brute_force_sum():
     f = KernelExpansion(KERNEL, centres, coefs)
     expected = np.zeros((4, M))
     for n, x in enumerate(X):
-        for c, a in zip(centres, coefs):
+        for c, a in zip(centres, coefs, strict=True):
             kappa = math.exp(-0.5 * sum(((x[k] - c[k]) / BANDWIDTH[k]) ** 2 for k in range(D)))
             expected[n] += kappa * (B @ a)
     np.testing.assert_allclose(f(X), expected, rtol=1e-12, atol=1e-14)

@@ -1,6 +1,7 @@
 """The sweep runner for real on tiny jobs (process pool and a local Ray), its failure recording,
 resume and atomic writes, and the report's numbers against hand-computed values."""
 
+import contextlib
 import json
 import math
 import os
@@ -27,7 +28,7 @@ EXPECTED_STEPS = [0, 80, 160, 240, 320]
 CONFIGS = {
     "rkhs_ac.yml": f"{TOY}:\n  n_timesteps: {BUDGET}\n  policy: 'RKHSPolicy'\n  max_centres: 5\n  n_episodes: 4\n",
     "ppo.yml": f"{TOY}:\n  policy: 'MlpPolicy'\n  n_steps: 80\n  batch_size: 40\n  n_epochs: 1\n"
-    "  policy_kwargs: \"dict(net_arch=[16])\"\n",
+    '  policy_kwargs: "dict(net_arch=[16])"\n',
     "para.yml": f"{TOY}:\n  policy: 'ParametricPolicy'\n  policy_kwargs: \"dict(n_centres=5)\"\n  n_episodes: 4\n"
     "  not_a_hyperparameter: 1\n",
 }
@@ -139,7 +140,7 @@ def test_ray_engine_runs_two_tiny_jobs_on_a_local_instance(tmp_path):
 
 def test_writes_are_atomic(tmp_path):
     path = tmp_path / "run" / "seed_0.csv"
-    row = {column: 1 for column in COLUMNS}
+    row = dict.fromkeys(COLUMNS, 1)
 
     def rows_then_crash(n):
         for _ in range(n):
@@ -162,8 +163,15 @@ def synthetic_run(results: Path, algo: str, seed: int, values: list[float], seco
     folder = results / ("budget/toy" if budget else "toy") / algo / (f"centres_{budget}" if budget else "")
     rows = [
         {
-            "algo": algo, "env": TOY, "seed": seed, "budget": budget or "", "steps": 100 * i, "iteration": i,
-            "seconds": seconds * i / 2, "return_undiscounted": v, "return_discounted": v / 2,
+            "algo": algo,
+            "env": TOY,
+            "seed": seed,
+            "budget": budget or "",
+            "steps": 100 * i,
+            "iteration": i,
+            "seconds": seconds * i / 2,
+            "return_undiscounted": v,
+            "return_discounted": v / 2,
         }
         for i, v in enumerate(values)
     ]
@@ -184,20 +192,29 @@ def test_report_numbers_equal_hand_computed_values_and_pngs_are_written(tmp_path
     text = write_report(results)
 
     paper_table = text.split("## Centre budget")[0].splitlines()
-    row = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]] for line in paper_table
-           if line.startswith("| rkhs_ac |") or line.startswith("| para |")}
+    row = {
+        line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]]
+        for line in paper_table
+        if line.startswith("| rkhs_ac |") or line.startswith("| para |")
+    }
     # rkhs_ac: mean 16.5; s.e. = sqrt(251/3)/2 = 4.5735; IQM = (12+14)/2; 16.5/16.9 = 97.63%;
     # discounted finals are halves; wall seconds mean of 1, 2, 3, 4
     seeds, final, iqm_ci, percent, steps90, discounted, seconds, used = row["rkhs_ac"]
     assert (seeds, final, percent, steps90, discounted, seconds, used) == (
-        "4", "16.50 ± 4.57", "97.6%", "not reached (1/4 reached)", "8.25 ± 2.29", "2.5", "200"
+        "4",
+        "16.50 ± 4.57",
+        "97.6%",
+        "not reached (1/4 reached)",
+        "8.25 ± 2.29",
+        "2.5",
+        "200",
     )
     assert iqm_ci.startswith("13.00 [")
     # para: mean 16.5, s.e. = 0.57735/2 = 0.29, IQM = (16+17)/2, steps to 90%: median of 100, 100, 200, 200
     seeds, final, iqm_ci, percent, steps90, *_ = row["para"]
     assert (seeds, final, percent, steps90) == ("4", "16.50 ± 0.29", "97.6%", "150")
     assert iqm_ci.startswith("16.50 [")
-    low, high = (float(x) for x in iqm_ci[len("16.50 ["):-1].split(", "))
+    low, high = (float(x) for x in iqm_ci[len("16.50 [") : -1].split(", "))
     assert (low, high) == pytest.approx(bootstrap_ci([16.0, 16.0, 17.0, 17.0]), abs=0.005)
     assert "Within noise" in text or "Beyond noise" in text
     # the budget sweep's table: budget 2 finals 8 and 9 -> 8.50 ± 0.50 over 2 seeds
@@ -239,20 +256,32 @@ def test_statistics_against_hand_computed_values():
     assert ci == bootstrap_ci(values)  # fixed seed: reproducible
     assert 1.0 <= ci[0] <= iqm(values) <= ci[1] <= 50.0 and ci[0] < ci[1]
     assert bootstrap_ci([3.0] * 5) == (3.0, 3.0)
-    np.testing.assert_array_equal(hold([0, 10, 20], [1.0, 2.0, 3.0], np.array([0, 5, 10, 19, 20, 25])), [1, 1, 2, 2, 3, 3])
+    np.testing.assert_array_equal(
+        hold([0, 10, 20], [1.0, 2.0, 3.0], np.array([0, 5, 10, 19, 20, 25])), [1, 1, 2, 2, 3, 3]
+    )
 
 
 def test_policy_kwargs_are_parsed_without_eval():
     import torch
 
     assert parse_python_kwargs("dict(net_arch=[64, 64], log_std_init=-3.29, ortho_init=False)") == {
-        "net_arch": [64, 64], "log_std_init": -3.29, "ortho_init": False,
+        "net_arch": [64, 64],
+        "log_std_init": -3.29,
+        "ortho_init": False,
     }
     assert parse_python_kwargs("dict(activation_fn=nn.ReLU, net_arch=dict(pi=[8], vf=[8]))") == {
-        "activation_fn": torch.nn.ReLU, "net_arch": {"pi": [8], "vf": [8]},
+        "activation_fn": torch.nn.ReLU,
+        "net_arch": {"pi": [8], "vf": [8]},
     }
     assert parse_python_kwargs("{'kernel': 'rbf', 'bandwidth_scale': 0.5}") == {"kernel": "rbf", "bandwidth_scale": 0.5}
-    for bad in ("__import__('os').system('true')", "dict(a=open('x'))", "dict(a=os.sep)", "dict(**x)", "[1, 2]", "dict("):
+    for bad in (
+        "__import__('os').system('true')",
+        "dict(a=open('x'))",
+        "dict(a=os.sep)",
+        "dict(**x)",
+        "[1, 2]",
+        "dict(",
+    ):
         with pytest.raises(ValueError):
             parse_python_kwargs(bad)
 
@@ -260,11 +289,16 @@ def test_policy_kwargs_are_parsed_without_eval():
 def test_config_sources_and_equal_budgets(tmp_path):
     config_dir = tmp_path / "configs"
     config_dir.mkdir()
-    (config_dir / "rkhs_ac.yml").write_text(CONFIGS["rkhs_ac.yml"] + "rkhs/PendulumSwingup-v0:\n  n_timesteps: 5000\n  max_centres: 100\n")
+    (config_dir / "rkhs_ac.yml").write_text(
+        CONFIGS["rkhs_ac.yml"] + "rkhs/PendulumSwingup-v0:\n  n_timesteps: 5000\n  max_centres: 100\n"
+    )
     # no para.yml: the rkhs_ac entry with the comparator's policy and its centre budget where it lives
     para = resolve_config("para", TOY, config_dir)
     assert para.hyperparams == {
-        "n_timesteps": BUDGET, "policy": "ParametricPolicy", "policy_kwargs": {"n_centres": 5}, "n_episodes": 4,
+        "n_timesteps": BUDGET,
+        "policy": "ParametricPolicy",
+        "policy_kwargs": {"n_centres": 5},
+        "n_episodes": 4,
     }
     # the defaults set: the constructor's defaults, at the env's budget from the zoo set
     defaults = resolve_config("rkhs_ac", TOY, config_dir, config_set="defaults")
@@ -278,7 +312,10 @@ def test_config_sources_and_equal_budgets(tmp_path):
     # PPO: rl_zoo3's tuned Pendulum-v1 entry, at the rkhs_ac budget; on Toy, SB3's defaults
     ppo = resolve_config("ppo", "rkhs/PendulumSwingup-v0", config_dir)
     assert "Pendulum-v1" in ppo.source and ppo.hyperparams["n_timesteps"] == 5000 and ppo.hyperparams["use_sde"] is True
-    assert resolve_config("sac", TOY, config_dir, timesteps=77).hyperparams == {"policy": "MlpPolicy", "n_timesteps": 77}
+    assert resolve_config("sac", TOY, config_dir, timesteps=77).hyperparams == {
+        "policy": "MlpPolicy",
+        "n_timesteps": 77,
+    }
     jobs = budget_grid([2, 5], [("rkhs_ac", "zoo"), ("para", "zoo")], 2, config_dir)
     assert [(j.algo, j.budget, j.seed) for j in jobs][:3] == [("rkhs_ac", 2, 0), ("rkhs_ac", 2, 1), ("para", 2, 0)]
     assert jobs[0].hyperparams["max_centres"] == 2 and jobs[2].hyperparams["policy_kwargs"]["n_centres"] == 2
@@ -291,7 +328,7 @@ def test_config_sources_and_equal_budgets(tmp_path):
 
 
 def test_bad_names_list_the_valid_ones(capsys):
-    with pytest.raises(ValueError, match="toy .*mountaincar.* nor a registered Gymnasium id"):
+    with pytest.raises(ValueError, match=r"toy .*mountaincar.* nor a registered Gymnasium id"):
         resolve_env("cartpole")
     assert resolve_env("Pendulum-v1") == "Pendulum-v1"
     with pytest.raises(ValueError, match="unknown config set 'tuned'"):
@@ -332,7 +369,7 @@ class _RandomLengthEnv(gym.Env):
     def step(self, action):
         self.s += 0.3 * float(action[0]) + float(self.np_random.normal(0.0, 0.3))
         self.t += 1
-        reward = float(np.exp(-self.s**2))
+        reward = float(np.exp(-(self.s**2)))
         return np.array([self.s], dtype=np.float32), reward, abs(self.s) > 1.0, self.t >= 30, {}
 
 
@@ -408,7 +445,8 @@ def test_sigterm_stops_the_sweep_and_its_workers(tmp_path):
     script = (
         "from pathlib import Path\n"
         "from sb3_rkhs.experiments import env_grid, run_sweep\n"
-        f"jobs = env_grid(['{TOY}'], [('rkhs_ac', 'zoo')], 2, Path(r'{tmp_path / 'configs'}'), eval_every=10**9, eval_episodes=1)\n"
+        f"jobs = env_grid(['{TOY}'], [('rkhs_ac', 'zoo')], 2, Path(r'{tmp_path / 'configs'}'), "
+        "eval_every=10**9, eval_episodes=1)\n"
         f"run_sweep(jobs, Path(r'{tmp_path / 'results'}'), workers=2)\n"
     )
     driver = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -433,7 +471,5 @@ def test_sigterm_stops_the_sweep_and_its_workers(tmp_path):
         if driver.poll() is None:
             driver.kill()
         for pid in _descendants(driver.pid) | tree:
-            try:
+            with contextlib.suppress(OSError, ProcessLookupError):
                 os.kill(pid, signal.SIGKILL)
-            except (OSError, ProcessLookupError):
-                pass

@@ -17,12 +17,16 @@ def make_policy(d=2, m=2, B=None, sigma=0.4, seed=0, n_centres=6) -> RKHSPolicy:
     act_space = spaces.Box(-2.0, 2.0, shape=(m,), dtype=np.float32)
     policy = RKHSPolicy(obs_space, act_space, bandwidth=np.linspace(0.7, 1.3, d), B=B, sigma_init=sigma / 2.0)
     rng = np.random.default_rng(seed)
-    policy.expansion = KernelExpansion(policy.kernel, rng.uniform(-2, 2, (n_centres, d)), rng.normal(size=(n_centres, m)))
+    policy.expansion = KernelExpansion(
+        policy.kernel, rng.uniform(-2, 2, (n_centres, d)), rng.normal(size=(n_centres, m))
+    )
     return policy
 
 
 def random_direction(policy: RKHSPolicy, rng, n=5) -> KernelExpansion:
-    return KernelExpansion(policy.kernel, rng.uniform(-2, 2, (n, policy.obs_dim)), rng.normal(size=(n, policy.action_dim)))
+    return KernelExpansion(
+        policy.kernel, rng.uniform(-2, 2, (n, policy.obs_dim)), rng.normal(size=(n, policy.action_dim))
+    )
 
 
 @pytest.mark.parametrize("B", [None, np.array([[1.0, 0.6], [0.6, 0.8]])])
@@ -173,7 +177,9 @@ def test_returns_to_go_match_brute_force_with_bootstrap():
         for t in range(n):
             expected.append(sum(gamma ** (k - t) * r[k] for k in range(t, n)) + gamma ** (n - t) * tail)
     np.testing.assert_allclose(G, expected, rtol=1e-12)
-    np.testing.assert_allclose(discounted_returns(batch, gamma, None)[batch.timesteps == 0], batch.episode_returns(gamma))
+    np.testing.assert_allclose(
+        discounted_returns(batch, gamma, None)[batch.timesteps == 0], batch.episode_returns(gamma)
+    )
 
 
 def test_importance_sampling_matches_brute_force_and_reduces_to_batch_mean():

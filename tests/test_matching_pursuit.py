@@ -205,7 +205,9 @@ def _sparsified(f, max_centres, points=None, tol=0.0):
     """f refitted by KMP with centres among its own, on its centres and ``points``: what the
     controllers do after every step (``KernelSparsification._sparse_step``)."""
     X = f.centres if points is None else np.vstack([f.centres, points])
-    return fit_expansion(f.kernel, X, f(X), candidates=f.centres, max_centres=max_centres, tol=tol, max_points=None, max_candidates=None)
+    return fit_expansion(
+        f.kernel, X, f(X), candidates=f.centres, max_centres=max_centres, tol=tol, max_points=None, max_candidates=None
+    )
 
 
 def test_sparsifying_300_centres_to_20():
@@ -243,7 +245,7 @@ def test_sparsifying_respects_the_budget_with_a_tolerance_and_is_exact_under_it(
 
 def test_input_validation():
     G, Y = np.ones((4, 3)), np.ones((4, 2))
-    with pytest.raises(ValueError, match="G has 4 rows .* but Y has 5"):
+    with pytest.raises(ValueError, match=r"G has 4 rows .* but Y has 5"):
         matching_pursuit(G, np.ones((5, 2)), 2)
     with pytest.raises(ValueError, match=r"Y must be a 2-D array of shape \(N, m\)"):
         matching_pursuit(G, np.ones(4), 2)

@@ -87,9 +87,7 @@ def test_a_source_tree_without_install_says_how_to_install(tmp_path):
 def test_setup_cfg_lists_every_subpackage():
     """``packages`` is an explicit list (``find:`` cannot map envs/ into sb3_rkhs): it must not miss one."""
     listed = set(setup_cfg()["options"]["packages"].split())
-    on_disk = {
-        ".".join(init.parent.relative_to(ROOT).parts) for init in (ROOT / "sb3_rkhs").rglob("__init__.py")
-    }
+    on_disk = {".".join(init.parent.relative_to(ROOT).parts) for init in (ROOT / "sb3_rkhs").rglob("__init__.py")}
     assert on_disk <= listed, f"add to setup.cfg [options] packages: {sorted(on_disk - listed)}"
     mapped = {line.split("=")[0].strip() for line in setup_cfg()["options"]["package_dir"].strip().splitlines()}
     assert listed == on_disk | mapped
@@ -134,9 +132,26 @@ def test_train_without_a_packaged_yaml_is_left_to_rl_zoo3(monkeypatch, tmp_path)
 
 def test_zoo_train_without_conf_from_another_directory(tmp_path):
     result = subprocess.run(
-        [sys.executable, "-m", "sb3_rkhs.zoo", "train", "--algo", "rkhs_ac", "--env", "rkhs/Toy-v0", "-n", "200",
-         "--seed", "1", "--eval-freq", "-1"],
-        cwd=tmp_path, capture_output=True, text=True, timeout=300,
+        [
+            sys.executable,
+            "-m",
+            "sb3_rkhs.zoo",
+            "train",
+            "--algo",
+            "rkhs_ac",
+            "--env",
+            "rkhs/Toy-v0",
+            "-n",
+            "200",
+            "--seed",
+            "1",
+            "--eval-freq",
+            "-1",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert result.returncode == 0, result.stderr[-3000:]
     run_dir = tmp_path / "logs" / "rkhs_ac" / "rkhs-Toy-v0_1"
@@ -176,13 +191,29 @@ def test_experiments_without_rl_zoo3_names_the_extra(monkeypatch, capsys, tmp_pa
 def test_the_wheel_holds_envs_configs_license_and_py_typed_and_runs_from_them(tmp_path):
     """Build the wheel from the tracked files, install it into a folder and import it from there."""
     source = tmp_path / "source"
-    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(
-        ".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".pytest_cache", ".hypothesis", "results", "runs", "logs"
-    ))
+    shutil.copytree(
+        ROOT,
+        source,
+        ignore=shutil.ignore_patterns(
+            ".git",
+            ".venv",
+            "build",
+            "dist",
+            "*.egg-info",
+            "__pycache__",
+            ".pytest_cache",
+            ".hypothesis",
+            "results",
+            "runs",
+            "logs",
+        ),
+    )
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "--no-input"]
     build = subprocess.run(
         [*pip, "wheel", "--no-deps", "--no-build-isolation", "--no-index", "-w", str(tmp_path / "dist"), str(source)],
-        capture_output=True, text=True, timeout=300,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert build.returncode == 0, build.stderr[-3000:]
     (wheel,) = (tmp_path / "dist").glob("sb3_rkhs-*.whl")
@@ -200,7 +231,9 @@ def test_the_wheel_holds_envs_configs_license_and_py_typed_and_runs_from_them(tm
     site = tmp_path / "site"
     install = subprocess.run(
         [*pip, "install", "--no-deps", "--no-index", "--target", str(site), str(wheel)],
-        capture_output=True, text=True, timeout=300,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert install.returncode == 0, install.stderr[-3000:]
     assert sorted(path.name for path in site.iterdir() if not path.name.endswith(".dist-info")) == ["sb3_rkhs"]

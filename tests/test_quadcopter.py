@@ -30,9 +30,22 @@ from sb3_rkhs.envs.quadcopter_dynamics import (
 # The constants of SPEC.md section 3, written out again so that the reference formulas below do
 # not depend on the module under test.
 SPEC = dict(
-    Kpq0=-3.25060e-4, Kpq1=179.797, Kpq2=-24.3536, Kr0=-4.81783e-3, Kr1=-5.08944,
-    Kuv=-0.497391, Kw=-1.35341, Cth0=0.663881, Cth1=7.44649e-4, Cth2=2.39855e-6,
-    Cvb0=-18.0007, Cvb1=4.23754, tau0=3.07321, tau1=46.8004, m=1.68, g=9.81,
+    Kpq0=-3.25060e-4,
+    Kpq1=179.797,
+    Kpq2=-24.3536,
+    Kr0=-4.81783e-3,
+    Kr1=-5.08944,
+    Kuv=-0.497391,
+    Kw=-1.35341,
+    Cth0=0.663881,
+    Cth1=7.44649e-4,
+    Cth2=2.39855e-6,
+    Cvb0=-18.0007,
+    Cvb1=4.23754,
+    tau0=3.07321,
+    tau1=46.8004,
+    m=1.68,
+    g=9.81,
 )
 DT = 0.02
 SCALE = (-2291.83, -2291.83, 4097.0, -460.372, 1.0)
@@ -44,14 +57,12 @@ HOVER_CONTROLS = np.array([0.0, 0.0, 0.59, 0.0, 12.0])
 def reference_derivatives(x, u, noise):
     """SPEC.md's ODE for one state, in scalar Python."""
     px, py, pz, phi, th, psi, uu, vv, ww, p, q, r, F = (float(a) for a in x)
-    pt, rl, thr, ya, vb = (min(max(float(a), lo), hi) * s for a, lo, hi, s in zip(u, U_LOW, U_HIGH, SCALE))
+    pt, rl, thr, ya, vb = (min(max(float(a), lo), hi) * s for a, lo, hi, s in zip(u, U_LOW, U_HIGH, SCALE, strict=True))
     c, s = math.cos, math.sin
     D = [
         [c(th) * c(psi), c(th) * s(psi), -s(th)],
-        [-c(phi) * s(psi) + s(phi) * s(th) * c(psi), c(phi) * c(psi) + s(phi) * s(th) * s(psi),
-         s(phi) * c(th)],
-        [s(phi) * s(psi) + c(phi) * s(th) * c(psi), -s(phi) * c(psi) + c(phi) * s(th) * s(psi),
-         c(phi) * c(th)],
+        [-c(phi) * s(psi) + s(phi) * s(th) * c(psi), c(phi) * c(psi) + s(phi) * s(th) * s(psi), s(phi) * c(th)],
+        [s(phi) * s(psi) + c(phi) * s(th) * c(psi), -s(phi) * c(psi) + c(phi) * s(th) * s(psi), c(phi) * c(th)],
     ]
     k = SPEC
     dphi = p + (q * s(phi) + r * c(phi)) * math.tan(th)
@@ -180,8 +191,9 @@ def test_hover_holds_altitude_for_10_s():
     assert np.max(np.abs(env.state[0:2])) < 1e-9
 
 
-@pytest.mark.parametrize("command", [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, -1.0)],
-                         ids=["north", "east", "climb"])
+@pytest.mark.parametrize(
+    "command", [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, -1.0)], ids=["north", "east", "climb"]
+)
 def test_velocity_command_tracked_after_5_s(command):
     env = noiseless_env()
     command = np.array(command, dtype=np.float32)
@@ -202,7 +214,7 @@ def test_hover_throttle_thrust_balances_weight():
     th_s = 0.59 * 4097
     F_T = SPEC["Cth0"] + SPEC["Cth1"] * th_s + SPEC["Cth2"] * th_s**2
     assert X[12] == pytest.approx(F_T, rel=1e-6)
-    assert F_T == pytest.approx(MG, rel=0.01)
+    assert pytest.approx(MG, rel=0.01) == F_T
 
 
 @pytest.mark.parametrize("vb", [12.0, 9.0])
@@ -257,7 +269,7 @@ def test_derivatives_match_written_out_formulas():
     N = np.array([c[2] for c in cases])
     got = pelican_derivatives(X, U, N)
     assert got.shape == X.shape
-    for row, (x, u, n) in zip(got, cases):
+    for row, (x, u, n) in zip(got, cases, strict=True):
         np.testing.assert_allclose(row, reference_derivatives(x, u, n), rtol=1e-10, atol=1e-10)
     # the cut-off case really cuts both rate derivatives (leaving the noise), the pulled-back one does not
     assert got[4, 9] == N[4, 3] and got[4, 10] == N[4, 4]
@@ -280,7 +292,7 @@ def test_heun_step_matches_hand_written_heun():
         X = pelican_step(X, controls, noise)
         k1 = f(w, F)
         k2 = f(w + DT * k1[1], F + DT * k1[2])
-        z, w, F = (s + 0.5 * DT * (a + b) for s, a, b in zip((z, w, F), k1, k2))
+        z, w, F = (s + 0.5 * DT * (a + b) for s, a, b in zip((z, w, F), k1, k2, strict=True))
     np.testing.assert_allclose(X[[2, 8, 12]], [z, w, F], rtol=1e-12)
     np.testing.assert_array_equal(X[[0, 1, 3, 4, 5, 6, 7, 9, 10, 11]], 0.0)
 
@@ -333,7 +345,7 @@ def test_mdp_step_is_pure_and_vectorised():
     noise = rng.normal(0, 0.2, size=(4, 5, 6))
     inputs = [a.copy() for a in (X, pid, v_des, noise)]
     X1, pid1, traj = mdp_step(X, pid, v_des, noise, DEFAULT_PARAMS)
-    for before, after in zip(inputs, (X, pid, v_des, noise)):
+    for before, after in zip(inputs, (X, pid, v_des, noise), strict=True):
         np.testing.assert_array_equal(before, after)
     assert X1.shape == (4, 13) and pid1.shape == (4, 6) and traj.shape == (4, 5, 13)
     np.testing.assert_array_equal(traj[:, -1], X1)
@@ -378,8 +390,11 @@ def test_reward_is_paid_for_the_post_step_position():
     assert env_at_target.step(np.zeros(3, np.float32))[1] > 0.9999
 
 
-@pytest.mark.parametrize("index, value", [(3, 2.0), (4, -1.7), (6, 20.0), (8, -16.0), (11, 5.0), (9, 6.0)],
-                         ids=["roll", "pitch", "u", "w", "yaw-rate", "roll-rate"])
+@pytest.mark.parametrize(
+    "index, value",
+    [(3, 2.0), (4, -1.7), (6, 20.0), (8, -16.0), (11, 5.0), (9, 6.0)],
+    ids=["roll", "pitch", "u", "w", "yaw-rate", "roll-rate"],
+)
 def test_out_of_envelope_state_terminates_with_zero_reward(index, value):
     env = noiseless_env()
     env.state[index] = value

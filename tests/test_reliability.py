@@ -16,9 +16,9 @@ from hypothesis import strategies as st
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 
+from sb3_rkhs.common.sparsification import KernelSparsification
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
-from sb3_rkhs.common.sparsification import KernelSparsification
 from sb3_rkhs.matching_pursuit import matching_pursuit
 
 
@@ -99,7 +99,7 @@ def test_load_truncated_zip_raises_clear_error(algo, tmp_path):
     for cut in (len(data) // 2, len(data) - 30):
         truncated = tmp_path / f"cut{cut}.zip"
         truncated.write_bytes(data[:cut])
-        with pytest.raises(ValueError, match="truncated, corrupt|wasn't a zip-file"):
+        with pytest.raises(ValueError, match=r"truncated, corrupt|wasn't a zip-file"):
             algo.cls.load(truncated)
 
 
@@ -118,8 +118,11 @@ def test_set_parameters_with_missing_or_extra_keys_raises_and_keeps_model(algo):
     missing = dict(state)
     missing.pop(next(iter(missing)))
     extra = {**state, "bogus": th.zeros(1)}
-    for params, match in (({"policy": missing}, "missing keys"), ({"policy": extra}, "unexpected keys"),
-                          ({"policy": state, "policy.optimizer": {}}, "another algorithm")):
+    for params, match in (
+        ({"policy": missing}, "missing keys"),
+        ({"policy": extra}, "unexpected keys"),
+        ({"policy": state, "policy.optimizer": {}}, "another algorithm"),
+    ):
         with pytest.raises(ValueError, match=match) as info:
             model.set_parameters(params)
         assert "KeyError" not in str(info.value)
@@ -135,7 +138,7 @@ def test_set_parameters_with_mismatched_shapes_raises_and_keeps_model(algo):
     for key, value in state.items():
         if value.ndim >= 1 and value.numel() > 0:
             broken = dict(state)
-            broken[key] = th.zeros(tuple(value.shape[:-1]) + (value.shape[-1] + 1,), dtype=value.dtype)
+            broken[key] = th.zeros((*tuple(value.shape[:-1]), value.shape[-1] + 1), dtype=value.dtype)
             with pytest.raises(ValueError):
                 model.set_parameters({"policy": broken})
     nan_state = {k: (v * np.nan if v.numel() else v) for k, v in state.items()}
@@ -273,7 +276,7 @@ def test_all_zero_advantages_give_no_step_and_no_nan(algo):
             np.testing.assert_array_equal(after[key].numpy(), before[key].numpy())
 
 
-# ---------------------------------------------------------------------------------------- numerical robustness (hypothesis)
+# ------------------------------------------------------------------------------ numerical robustness (hypothesis)
 finite = st.floats(min_value=-5.0, max_value=5.0, allow_nan=False, width=64)
 
 

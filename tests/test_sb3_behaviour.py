@@ -72,7 +72,9 @@ def test_callback_returning_false_stops_training(algo):
 def test_eval_callback_with_reward_threshold_stops_early(algo, tmp_path):
     eval_env = Monitor(gym.make(TOY))
     stop = StopTrainingOnRewardThreshold(reward_threshold=3.0, verbose=0)
-    eval_cb = EvalCallback(eval_env, callback_on_new_best=stop, eval_freq=4 * H_TOY, n_eval_episodes=3, verbose=0, log_path=str(tmp_path))
+    eval_cb = EvalCallback(
+        eval_env, callback_on_new_best=stop, eval_freq=4 * H_TOY, n_eval_episodes=3, verbose=0, log_path=str(tmp_path)
+    )
     model = algo()
     model.learn(20_000, callback=eval_cb)
     assert model.num_timesteps < 20_000
@@ -81,7 +83,9 @@ def test_eval_callback_with_reward_threshold_stops_early(algo, tmp_path):
 
 def test_checkpoint_callback_files_load_and_predict(algo, tmp_path):
     model = algo()
-    model.learn(3 * 4 * H_TOY, callback=CheckpointCallback(save_freq=4 * H_TOY, save_path=str(tmp_path), name_prefix="ck"))
+    model.learn(
+        3 * 4 * H_TOY, callback=CheckpointCallback(save_freq=4 * H_TOY, save_path=str(tmp_path), name_prefix="ck")
+    )
     files = sorted(glob.glob(str(tmp_path / "ck_*_steps.zip")))
     assert len(files) == 3
     loaded = algo.cls.load(files[-1])
@@ -216,11 +220,12 @@ def test_checkpoint_files_exist_after_crash(algo, tmp_path):
             return True
 
     model = algo()
-    callbacks = CallbackList([CheckpointCallback(save_freq=4 * H_TOY, save_path=str(tmp_path), name_prefix="ck"), Crash()])
+    callbacks = CallbackList(
+        [CheckpointCallback(save_freq=4 * H_TOY, save_path=str(tmp_path), name_prefix="ck"), Crash()]
+    )
     with pytest.raises(RuntimeError, match="simulated crash"):
         model.learn(10_000, callback=callbacks)
     files = sorted(glob.glob(os.path.join(tmp_path, "ck_*_steps.zip")))
     assert files
     loaded = algo.cls.load(files[-1])
     assert np.all(np.isfinite(loaded.predict(np.zeros((3, 1), dtype=np.float32), deterministic=True)[0]))
-

@@ -45,7 +45,9 @@ def test_policy_save_and_load_alone(algo, tmp_path):
     model.policy.save(tmp_path / "policy.pt")
     policy = type(model.policy).load(tmp_path / "policy.pt")
     obs = np.linspace(-3, 3, 7, dtype=np.float32)[:, None]
-    np.testing.assert_array_equal(policy.predict(obs, deterministic=True)[0], model.policy.predict(obs, deterministic=True)[0])
+    np.testing.assert_array_equal(
+        policy.predict(obs, deterministic=True)[0], model.policy.predict(obs, deterministic=True)[0]
+    )
     assert type(policy) is type(model.policy) and policy.n_centres == model.policy.n_centres
     with pytest.raises(ValueError, match="not a policy saved by"):
         type(model.policy).load(tmp_path / "missing.pt")
@@ -133,7 +135,9 @@ def test_episodes_rounded_up_to_the_envs_are_announced():
 
 def test_the_readme_optimize_command_writes_its_study_where_git_ignores_it():
     readme = (ROOT / "README.md").read_text()
-    storages = [part.split("sqlite:///", 1)[1].split()[0] for part in readme.split("--storage ")[1:] if "sqlite:///" in part]
+    storages = [
+        part.split("sqlite:///", 1)[1].split()[0] for part in readme.split("--storage ")[1:] if "sqlite:///" in part
+    ]
     assert storages, "the README shows an -optimize command with a SQLite storage"
     if subprocess.run(["git", "-C", str(ROOT), "rev-parse"], capture_output=True).returncode != 0:
         pytest.skip("not a git checkout")

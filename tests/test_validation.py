@@ -4,7 +4,7 @@ controller, each controller's own, and values changed on ``load``."""
 
 import numpy as np
 import pytest
-from conftest import TOY, H_TOY
+from conftest import H_TOY, TOY
 
 from sb3_rkhs import ExpFamilyRKHSActorCritic, NaturalActorCritic, ParametricActorCritic, RKHSActorCritic
 from sb3_rkhs.common.validation import check_choice, check_int, check_matrix, check_positive, check_real
@@ -110,17 +110,37 @@ def test_hyperparameters_changed_on_load_are_checked_and_take_effect(algo, tmp_p
         (RKHSActorCritic, "RKHSPolicy", {"policy_kwargs": {"bandwidth_scale": 0.0}}, "bandwidth_scale"),
         (RKHSActorCritic, "RKHSPolicy", {"policy_kwargs": {"B": [[1.0, 0.0], [0.0, 1.0]]}}, "B"),
         (RKHSActorCritic, "RKHSPolicy", {"policy_kwargs": {"B": [[-1.0]]}}, "B"),
-        (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 0}}, "n_centres must be an integer"),
+        (
+            ParametricActorCritic,
+            "ParametricPolicy",
+            {"policy_kwargs": {"n_centres": 0}},
+            "n_centres must be an integer",
+        ),
         (ParametricActorCritic, "ParametricPolicy", {"fisher_ridge": -1.0}, "fisher_ridge"),
         (ParametricActorCritic, "ParametricPolicy", {"natural": "yes"}, "natural must be True or False"),
         (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"init_scale": -1.0}}, "init_scale"),
         (NaturalActorCritic, "ParametricPolicy", {"gradient": "natural"}, "choose one"),
         (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"centres": "random"}}, "centres must be one of"),
-        (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"centres": np.zeros((3, 1)), "n_centres": 4}}, "shape"),
+        (
+            ParametricActorCritic,
+            "ParametricPolicy",
+            {"policy_kwargs": {"centres": np.zeros((3, 1)), "n_centres": 4}},
+            "shape",
+        ),
         (ParametricActorCritic, "ParametricPolicy", {"n_centres": 3}, "n_centres is a policy option"),
-        (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"action_grid": 1}}, "action_grid must be an integer"),
+        (
+            ExpFamilyRKHSActorCritic,
+            "ExpFamilyPolicy",
+            {"policy_kwargs": {"action_grid": 1}},
+            "action_grid must be an integer",
+        ),
         (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"kernel": "matern32"}}, "product kernel"),
-        (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"policy_kwargs": {"action_bandwidth": "auto"}}, "action_bandwidth"),
+        (
+            ExpFamilyRKHSActorCritic,
+            "ExpFamilyPolicy",
+            {"policy_kwargs": {"action_bandwidth": "auto"}},
+            "action_bandwidth",
+        ),
         (ExpFamilyRKHSActorCritic, "ExpFamilyPolicy", {"max_centres": 0}, "max_centres"),
     ],
 )

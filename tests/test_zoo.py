@@ -26,7 +26,16 @@ from sb3_rkhs.hyperparams import convert_rkhs_ac_params, sample_rkhs_ac_params
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = str(ROOT / "zoo_configs" / "rkhs_ac.yml")
 TOY = "rkhs/Toy-v0"
-SAMPLED = {"bandwidth_scale", "sigma_init", "one_minus_sigma_decay", "n_episodes", "max_centres", "tolerance", "step_size", "min_ess_fraction"}
+SAMPLED = {
+    "bandwidth_scale",
+    "sigma_init",
+    "one_minus_sigma_decay",
+    "n_episodes",
+    "max_centres",
+    "tolerance",
+    "step_size",
+    "min_ess_fraction",
+}
 
 
 def zoo(*args: str, cwd: Path) -> str:
@@ -40,11 +49,31 @@ def zoo(*args: str, cwd: Path) -> str:
 
 @pytest.fixture(scope="module")
 def toy_run(tmp_path_factory) -> SimpleNamespace:
-    """Two Toy iterations (10 episodes of 20 steps each) with TensorBoard, evaluations and a policy image per iteration."""
+    """Two Toy iterations (10 episodes of 20 steps each) with TensorBoard, evaluations and a policy image per "
+    "iteration."""
     root = tmp_path_factory.mktemp("zoo_toy")
     stdout = zoo(
-        "train", "--algo", "rkhs_ac", "--env", TOY, "-conf", CONFIG, "-n", "400", "--seed", "1",
-        "-tb", "tb", "-f", "logs", "--eval-freq", "200", "--eval-episodes", "2", "-params", "plot_interval:1",
+        "train",
+        "--algo",
+        "rkhs_ac",
+        "--env",
+        TOY,
+        "-conf",
+        CONFIG,
+        "-n",
+        "400",
+        "--seed",
+        "1",
+        "-tb",
+        "tb",
+        "-f",
+        "logs",
+        "--eval-freq",
+        "200",
+        "--eval-episodes",
+        "2",
+        "-params",
+        "plot_interval:1",
         cwd=root,
     )
     run_dir = root / "logs" / "rkhs_ac" / "rkhs-Toy-v0_1"
@@ -66,8 +95,23 @@ def test_train_uses_the_config_and_flags(toy_run):
 
 def test_continue_training_from_a_saved_agent(toy_run):
     stdout = zoo(
-        "train", "--algo", "rkhs_ac", "--env", TOY, "-conf", CONFIG, "-n", "200", "--seed", "2",
-        "-f", "logs", "--eval-freq", "-1", "-i", str(toy_run.model_path),
+        "train",
+        "--algo",
+        "rkhs_ac",
+        "--env",
+        TOY,
+        "-conf",
+        CONFIG,
+        "-n",
+        "200",
+        "--seed",
+        "2",
+        "-f",
+        "logs",
+        "--eval-freq",
+        "-1",
+        "-i",
+        str(toy_run.model_path),
         cwd=toy_run.root,
     )
     assert "Loading pretrained agent" in stdout
@@ -79,7 +123,19 @@ def test_continue_training_from_a_saved_agent(toy_run):
 # ----------------------------------------------------------------------------- enjoy and record_video
 def test_enjoy_runs_the_trained_agent(toy_run):
     stdout = zoo(
-        "enjoy", "--algo", "rkhs_ac", "--env", TOY, "-f", "logs", "--exp-id", "1", "--no-render", "-n", "50", cwd=toy_run.root
+        "enjoy",
+        "--algo",
+        "rkhs_ac",
+        "--env",
+        TOY,
+        "-f",
+        "logs",
+        "--exp-id",
+        "1",
+        "--no-render",
+        "-n",
+        "50",
+        cwd=toy_run.root,
     )
     assert "Loading logs/rkhs_ac/rkhs-Toy-v0_1/rkhs-Toy-v0.zip" in stdout
     assert "2 Episodes" in stdout and "Mean episode length: 20.00" in stdout
@@ -87,8 +143,20 @@ def test_enjoy_runs_the_trained_agent(toy_run):
 
 def test_record_video_writes_an_mp4(toy_run):
     zoo(
-        "record_video", "--algo", "rkhs_ac", "--env", TOY, "-f", "logs", "--exp-id", "1", "-n", "30",
-        "-o", "videos", "--no-render",
+        "record_video",
+        "--algo",
+        "rkhs_ac",
+        "--env",
+        TOY,
+        "-f",
+        "logs",
+        "--exp-id",
+        "1",
+        "-n",
+        "30",
+        "-o",
+        "videos",
+        "--no-render",
         cwd=toy_run.root,
     )
     videos = list((toy_run.root / "videos").glob("*.mp4"))
@@ -100,16 +168,38 @@ def test_record_video_writes_an_mp4(toy_run):
 # ----------------------------------------------------------------------------- a standard Gymnasium env
 def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
     zoo(
-        "train", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-conf", CONFIG, "-n", "200", "--seed", "1", "-f", "logs",
-        "--eval-freq", "-1", "-params", "n_episodes:1", "sigma_mode:'schedule'", "sigma_schedule:'lin_0.5'",
+        "train",
+        "--algo",
+        "rkhs_ac",
+        "--env",
+        "Pendulum-v1",
+        "-conf",
+        CONFIG,
+        "-n",
+        "200",
+        "--seed",
+        "1",
+        "-f",
+        "logs",
+        "--eval-freq",
+        "-1",
+        "-params",
+        "n_episodes:1",
+        "sigma_mode:'schedule'",
+        "sigma_schedule:'lin_0.5'",
         cwd=tmp_path,
     )
     model = RKHSActorCritic.load(tmp_path / "logs" / "rkhs_ac" / "Pendulum-v1_1" / "Pendulum-v1.zip")
     assert model.n_episodes == 1 and model.num_timesteps == 200  # one 200-step episode
     assert model.sigma_mode == "schedule" and model.sigma_schedule_fn(0.5) == pytest.approx(0.25)  # lin_0.5
-    assert model.policy_kwargs == {"sigma_init": 1.0, "bandwidth": "range", "bandwidth_scale": 1.0}  # evaluated from the YAML string
-    stdout = zoo("enjoy", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-f", "logs", "--no-render", "-n", "200",
-                 cwd=tmp_path)
+    assert model.policy_kwargs == {
+        "sigma_init": 1.0,
+        "bandwidth": "range",
+        "bandwidth_scale": 1.0,
+    }  # evaluated from the YAML string
+    stdout = zoo(
+        "enjoy", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-f", "logs", "--no-render", "-n", "200", cwd=tmp_path
+    )
     assert "1 Episodes" in stdout and "Mean episode length: 200.00" in stdout
 
 
@@ -117,8 +207,28 @@ def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
 def test_optimize_fills_a_shared_sqlite_study(tmp_path):
     storage = f"sqlite:///{tmp_path / 'study.db'}"
     zoo(
-        "train", "--algo", "rkhs_ac", "--env", TOY, "-conf", CONFIG, "-optimize", "--n-trials", "2", "-n", "200",
-        "--seed", "1", "-f", "logs", "--storage", storage, "--study-name", "toy", "--eval-episodes", "2",
+        "train",
+        "--algo",
+        "rkhs_ac",
+        "--env",
+        TOY,
+        "-conf",
+        CONFIG,
+        "-optimize",
+        "--n-trials",
+        "2",
+        "-n",
+        "200",
+        "--seed",
+        "1",
+        "-f",
+        "logs",
+        "--storage",
+        storage,
+        "--study-name",
+        "toy",
+        "--eval-episodes",
+        "2",
         "--no-optim-plots",
         cwd=tmp_path,
     )
@@ -165,8 +275,16 @@ def test_tensorboard_holds_standard_train_and_policy_tags(toy_run):
     events = EventAccumulator(str(event_file), size_guidance={"scalars": 0, "images": 0, "histograms": 0})
     events.Reload()
     tags = events.Tags()
-    expected = {"rollout/ep_rew_mean", "time/fps", "eval/mean_reward", "train/n_centres", "train/sigma",
-                "train/step_size", "train/grad_rkhs_norm", "train/critic_r2"}
+    expected = {
+        "rollout/ep_rew_mean",
+        "time/fps",
+        "eval/mean_reward",
+        "train/n_centres",
+        "train/sigma",
+        "train/step_size",
+        "train/grad_rkhs_norm",
+        "train/critic_r2",
+    }
     assert expected <= set(tags["scalars"])
     assert tags["images"] == ["policy/mean_function"] and tags["histograms"] == ["policy/coef_norms"]
 
@@ -274,7 +392,6 @@ def test_coefficient_norms():
         plotting.coefficient_norms(np.ones(3))
 
 
-
 @pytest.mark.parametrize("key", ["rkhs_ac", "para", "nat", "parac", "rkhs1"])
 def test_every_controller_has_a_sampler_whose_params_build_it(key):
     from sb3_rkhs import ALGOS
@@ -295,7 +412,15 @@ def test_every_controller_has_a_sampler_whose_params_build_it(key):
 
 # ----------------------------------------------------------------------------- config fairness
 #: loop settings the paper holds equal across controllers (§4): samples, line search, σ schedule, kernel
-SHARED_LOOP_KEYS = ("n_timesteps", "gamma", "n_episodes", "step_size", "min_ess_fraction", "sigma_decay", "bootstrap_truncated")
+SHARED_LOOP_KEYS = (
+    "n_timesteps",
+    "gamma",
+    "n_episodes",
+    "step_size",
+    "min_ess_fraction",
+    "sigma_decay",
+    "bootstrap_truncated",
+)
 #: policy options every controller shares (the kernel and the initial exploration)
 SHARED_POLICY_KEYS = ("sigma_init", "kernel", "bandwidth", "bandwidth_scale")
 

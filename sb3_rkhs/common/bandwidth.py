@@ -11,8 +11,13 @@ condition "the same kernels").
 from typing import Any
 
 import numpy as np
+from gymnasium import spaces
 
+from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import KERNELS, ScalarKernel, median_bandwidth, validate_bandwidth
+
+#: the error of a kernel used before its data-dependent bandwidth was resolved
+NOT_RESOLVED = "the kernel bandwidth is resolved from the first batch of states; call initialize() with it first"
 
 #: a tenth of each dimension's range is the "range" bandwidth before ``bandwidth_scale``
 RANGE_FRACTION = 0.1
@@ -74,7 +79,7 @@ class StateBandwidthMixin:
     Used by every kernel policy, so that the same options give the same κ in each controller.
     """
 
-    observation_space: "spaces.Box"  # noqa: F821  (set by BaseKernelPolicy)
+    observation_space: spaces.Box  # set by BaseKernelPolicy
 
     def _init_bandwidth_options(self, kernel: str, bandwidth: float | np.ndarray | str, bandwidth_scale: float) -> None:
         """Validate and store the kernel name, the bandwidth spec and its scale."""
@@ -94,7 +99,11 @@ class StateBandwidthMixin:
     def _kernel_description(self) -> dict[str, Any]:
         """The kernel's name and its resolved bandwidth (or the pending spec), for ``__repr__``."""
         bandwidth = self.bandwidth
-        shown: Any = f"{self.bandwidth_spec!r} (resolved from the first batch)" if bandwidth is None else np.round(bandwidth, 4).tolist()
+        shown: Any = (
+            f"{self.bandwidth_spec!r} (resolved from the first batch)"
+            if bandwidth is None
+            else np.round(bandwidth, 4).tolist()
+        )
         return {"kernel": repr(self.kernel_name), "bandwidth": shown}
 
     def _state_kernel(self) -> ScalarKernel | None:
@@ -107,11 +116,16 @@ class StateBandwidthMixin:
         kernel = self._state_kernel()
         return None if kernel is None else kernel.bandwidth
 
+    def resolved_state_kernel(self) -> ScalarKernel:
+        """The scalar state kernel κ; a RuntimeError while its bandwidth still waits for the first batch."""
+        kernel = self._state_kernel()
+        if kernel is None:
+            raise RuntimeError(NOT_RESOLVED)
+        return kernel
+
     def state_gram(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
         """The scalar Gram matrix κ(X, Y) (the baseline's kernel)."""
-        kernel = self._state_kernel()
-        assert kernel is not None, "the kernel bandwidth is resolved from the first batch; call initialize()"
-        return kernel(X, Y)
+        return self.resolved_state_kernel()(X, Y)
 
     def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:
         """Resolve a data-dependent bandwidth from the first batch of states (no-op once known).
@@ -138,7 +152,8 @@ class StateBandwidthMixin:
             raise ValueError(f"centres must have shape (n, {n_features}), got {centres.shape}")
         if coefs.shape != (centres.shape[0], n_outputs):
             raise ValueError(
-                f"coefs must have shape ({centres.shape[0]}, {n_outputs}) to match centres {centres.shape}, got {coefs.shape}"
+                f"coefs must have shape ({centres.shape[0]}, {n_outputs}) to match centres {centres.shape}, "
+                f"got {coefs.shape}"
             )
         if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(coefs))):
             raise ValueError("centres and coefs must be finite, got NaN or inf")
@@ -152,3 +167,17 @@ class StateBandwidthMixin:
         bandwidth = resolve_bandwidth(self.bandwidth_spec, self.bandwidth_scale, space.low, space.high, observations)
         if bandwidth is not None:
             self.set_bandwidth(bandwidth)
+
+
+class ExpansionPolicyMixin:
+    """A policy whose learnt part is one kernel expansion (``expansion``), unknown until the first
+    batch resolves its bandwidth: the RKHS mean of RKHSPolicy and RKHS1's f."""
+
+    expansion: KernelExpansion | None
+
+    @property
+    def function(self) -> KernelExpansion:
+        """The expansion; a RuntimeError while its bandwidth still waits for the first batch."""
+        if self.expansion is None:
+            raise RuntimeError(NOT_RESOLVED)
+        return self.expansion

@@ -27,7 +27,8 @@ import zlib
 from abc import abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, ClassVar, TypeVar
+from functools import partial
+from typing import Any, ClassVar, TypeVar, cast
 
 import numpy as np
 import torch as th
@@ -145,16 +146,18 @@ class BaseKernelActorCritic(BaseAlgorithm):
     """
 
     policy_aliases: ClassVar[dict[str, type]] = {}
-    policy: BaseKernelPolicy
+    policy: BaseKernelPolicy  # type: ignore[assignment]  # SB3 types it as a torch BasePolicy; this one is numpy
 
     def __new__(cls, *args: Any, **kwargs: Any) -> "BaseKernelActorCritic":
         """Refuse unknown keyword arguments with a hint: another SB3 algorithm's argument says what
         plays its part here, and a policy option says it belongs in ``policy_kwargs``."""
-        accepted = set(inspect.signature(cls.__init__).parameters)
+        accepted = set(inspect.signature(cls).parameters)  # the subclass's __init__: it comes before __new__ in the MRO
         unknown = [name for name in kwargs if name not in accepted]
         if unknown:
             hints = []
-            policy_options = {name for policy in cls.policy_aliases.values() for name in inspect.signature(policy.__init__).parameters}
+            policy_options = {
+                name for policy in cls.policy_aliases.values() for name in inspect.signature(policy).parameters
+            }
             for name in unknown:
                 if name in FOREIGN_ARGUMENTS:
                     hints.append(f"{name}: {FOREIGN_ARGUMENTS[name]}")
@@ -204,10 +207,12 @@ class BaseKernelActorCritic(BaseAlgorithm):
             check_box_spaces(env.observation_space, env.action_space)
         if not (isinstance(device, str) and device in ("cpu", "auto")) and th.device(device).type != "cpu":
             warnings.warn(
-                f"{type(self).__name__} computes with numpy on the CPU; device={device!r} is ignored", UserWarning, stacklevel=2
+                f"{type(self).__name__} computes with numpy on the CPU; device={device!r} is ignored",
+                UserWarning,
+                stacklevel=2,
             )
         super().__init__(
-            policy,
+            policy,  # type: ignore[arg-type]  # a numpy policy, not SB3's torch BasePolicy
             env,
             learning_rate=0.0,  # unused: the step size is `step_size`
             policy_kwargs=policy_kwargs,
@@ -285,7 +290,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
                 as_schedule(self.step_size, "step_size")
             except ValueError as exc:
                 raise ValueError(
-                    f"step_size must be one of {STEP_SIZE_MODES}, a float, a schedule or 'lin_X'; got {self.step_size!r}"
+                    f"step_size must be one of {STEP_SIZE_MODES}, a float, a schedule or 'lin_X'; got "
+                    f"{self.step_size!r}"
                 ) from exc
 
     def _build_schedules(self) -> None:
@@ -306,7 +312,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
         allowed = tuple(self.policy_aliases.values()) or (BaseKernelPolicy,)
         if not (isinstance(self.policy_class, type) and issubclass(self.policy_class, allowed)):
             raise ValueError(
-                f"{type(self).__name__} needs a policy of type {[c.__name__ for c in allowed]}, got {self.policy_class!r}; "
+                f"{type(self).__name__} needs a policy of type {[c.__name__ for c in allowed]}, got "
+                f"{self.policy_class!r}; "
                 "was this model saved by another algorithm?"
             )
         self._validate_hyperparameters()
@@ -314,8 +321,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self._warn_about_the_env()
         if self._rng is None:  # a fresh model (load restores the saved generator instead)
             self.set_random_seed(self.seed)
-        self.policy = self.policy_class(
-            self._policy_observation_space(), self.action_space, seed=self.seed, **self._policy_constructor_kwargs()
+        policy_class = cast(type[BaseKernelPolicy], self.policy_class)
+        action_space = self.action_space
+        assert isinstance(action_space, spaces.Box)
+        self.policy = policy_class(
+            self._policy_observation_space(), action_space, seed=self.seed, **self._policy_constructor_kwargs()
         )
 
     def _normalizes_observations(self) -> bool:
@@ -373,7 +383,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self._rng = np.random.default_rng(seed)
 
     @classmethod
-    def load(  # type: ignore[override]
+    def load(
         cls: type[SelfBaseKernelActorCritic],
         path: str | pathlib.Path | io.BufferedIOBase,
         env: GymEnv | None = None,
@@ -399,12 +409,26 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """
         try:
             return super().load(
-                path, env=env, device=device, custom_objects=custom_objects,
-                print_system_info=print_system_info, force_reset=force_reset, **kwargs,
+                path,
+                env=env,
+                device=device,
+                custom_objects=custom_objects,
+                print_system_info=print_system_info,
+                force_reset=force_reset,
+                **kwargs,
             )
         except PolicyStateError as exc:
             raise ValueError(f"the policy arrays saved in {path!r} do not fit {cls.__name__}'s policy: {exc}") from exc
-        except (zipfile.BadZipFile, EOFError, zlib.error, pickle.UnpicklingError, RuntimeError, KeyError, AssertionError, TypeError) as exc:
+        except (
+            zipfile.BadZipFile,
+            EOFError,
+            zlib.error,
+            pickle.UnpicklingError,
+            RuntimeError,
+            KeyError,
+            AssertionError,
+            TypeError,
+        ) as exc:
             raise ValueError(
                 f"could not load a {cls.__name__} model from {path!r}: the file is truncated, corrupt or was not "
                 f"saved by {cls.__name__} ({type(exc).__name__}: {exc})"
@@ -495,7 +519,9 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """(K, N) log-ratios computed by evaluating each stepped policy's ``log_prob`` on the batch."""
         obs, actions = batch.observations, batch.actions
         current = self.policy.log_prob(obs, actions)
-        return np.stack([self._stepped_policy(direction, float(step)).log_prob(obs, actions) for step in steps]) - current
+        return (
+            np.stack([self._stepped_policy(direction, float(step)).log_prob(obs, actions) for step in steps]) - current
+        )
 
     # ================================================================= rollouts
     def _collect_episodes(
@@ -528,9 +554,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
         n_envs = env.num_envs
         quota = -(-n_episodes // n_envs)
         env.seed(int(self._rng.integers(SEED_BOUND)) if seed is None else seed)
-        self._last_obs = env.reset()
+        last_obs = np.asarray(env.reset(), dtype=np.float64)
+        self._last_obs = last_obs
         self._last_episode_starts = np.ones(n_envs, dtype=bool)
-        if not np.all(np.isfinite(self._last_obs)):
+        if not np.all(np.isfinite(last_obs)):
             raise ValueError(
                 f"the environment returned a non-finite observation from reset() at env step {self.num_timesteps}; "
                 "training stopped and the policy was left as it was before this batch"
@@ -538,11 +565,13 @@ class BaseKernelActorCritic(BaseAlgorithm):
         done_count = np.zeros(n_envs, dtype=int)
         t_in_episode = np.zeros(n_envs, dtype=int)
         record_obs, record_act, record_rew, record_mask, record_ep, record_t = [], [], [], [], [], []
-        final_obs = np.zeros((n_envs, quota, self.observation_space.shape[0]))
+        obs_space, action_space = self.observation_space, self.action_space
+        assert isinstance(obs_space, spaces.Box) and isinstance(action_space, spaces.Box)
+        final_obs = np.zeros((n_envs, quota, obs_space.shape[0]))
         terminated = np.zeros((n_envs, quota), dtype=bool)
-        low, high = self.action_space.low, self.action_space.high
+        low, high = action_space.low, action_space.high
         while np.any(done_count < quota):
-            obs = np.asarray(self._last_obs, dtype=np.float64)
+            obs = last_obs
             actions = act(obs)
             clipped_actions = np.clip(actions, low, high)
             new_obs, rewards, dones, infos = env.step(clipped_actions)
@@ -553,7 +582,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
             if not callback.on_step():
                 self._last_episode_starts = np.zeros(n_envs, dtype=bool)
                 return None
-            if not (np.all(np.isfinite(new_obs)) and np.all(np.isfinite(rewards))):
+            if not (np.all(np.isfinite(np.asarray(new_obs))) and np.all(np.isfinite(rewards))):
                 self._last_episode_starts = np.zeros(n_envs, dtype=bool)
                 raise ValueError(
                     f"the environment returned a non-finite observation or reward at env step {self.num_timesteps} "
@@ -575,7 +604,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
                     terminated[e, done_count[e]] = not infos[e].get("TimeLimit.truncated", False)
                 done_count[e] += 1
                 t_in_episode[e] = 0
-            self._last_obs = new_obs
+            last_obs = np.asarray(new_obs, dtype=np.float64)
+            self._last_obs = last_obs
             self._last_episode_starts = dones
         # (T, n_envs, ...) -> env-major, time-minor order, so that each episode is contiguous
         mask = np.stack(record_mask, axis=1)
@@ -673,10 +703,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
         seed = int(self._rng.integers(SEED_BOUND))
         for k, step in enumerate(steps):
             candidate = self._stepped_policy(direction, float(step))
-            if self.line_search_deterministic:
-                act = candidate.deterministic_action
-            else:
-                act = lambda obs, policy=candidate: policy.sample(obs, self._rng)  # noqa: E731
+            act = (
+                candidate.deterministic_action
+                if self.line_search_deterministic
+                else partial(candidate.sample, rng=self._rng)
+            )
             episodes = self._collect_episodes(callback, self.line_search_episodes, act, learning=False, seed=seed)
             if episodes is None:
                 return None
@@ -740,7 +771,9 @@ class BaseKernelActorCritic(BaseAlgorithm):
         """The training loop of :meth:`learn`, which sets the BLAS thread limit around it."""
         iteration = 0
         tb_log_name = type(self).__name__ if tb_log_name is None else tb_log_name
-        total_timesteps, callback = self._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        total_timesteps, callback = self._setup_learn(
+            total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar
+        )
         callback.on_training_start(locals(), globals())
         while self.num_timesteps < total_timesteps:
             batch = self.collect_rollouts(callback)

@@ -114,7 +114,9 @@ def fit_critic(
     else:
         rng = np.random.default_rng(0) if rng is None else rng
         candidates = np.arange(n) if n <= max_candidates else np.sort(rng.choice(n, max_candidates, replace=False))
-        result = matching_pursuit(gram[:, candidates], y[:, None], max_atoms=min(max_atoms, candidates.size), ridge=ridge)
+        result = matching_pursuit(
+            gram[:, candidates], y[:, None], max_atoms=min(max_atoms, candidates.size), ridge=ridge
+        )
         weights[candidates[result.indices]] = result.coefs[:, 0]
         n_atoms = int(result.indices.size)
     advantages = compat_gram @ weights

@@ -23,11 +23,15 @@ def step_size_grid(n_candidates: int = 50, base: float = 0.01, growth: float = 1
     if n_candidates < 1:
         raise ValueError(f"the line-search grid needs at least one candidate, got n_candidates={n_candidates}")
     if not (base > 0 and growth > 1 and offset >= 0):
-        raise ValueError(f"the line-search grid needs base > 0, growth > 1 and offset >= 0, got {base}, {growth}, {offset}")
+        raise ValueError(
+            f"the line-search grid needs base > 0, growth > 1 and offset >= 0, got {base}, {growth}, {offset}"
+        )
     return base * (growth ** np.arange(n_candidates) - 1.0) + offset
 
 
-def importance_sampled_returns(batch: EpisodeBatch, log_ratios: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+def importance_sampled_returns(
+    batch: EpisodeBatch, log_ratios: np.ndarray, gamma: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Per-decision, self-normalised importance-sampling estimates of the discounted return of candidate policies.
 
     For candidate k, the weight of episode i at step t is w = Π_{t' ≤ t} π_k(a_t'|s_t')/π(a_t'|s_t').

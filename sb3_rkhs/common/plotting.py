@@ -39,7 +39,9 @@ def matplotlib_available() -> bool:
     """Whether matplotlib can be imported; warns (once per caller) when it cannot."""
     if importlib.util.find_spec("matplotlib") is not None:
         return True
-    warnings.warn("matplotlib is not installed, so no policy images are logged: pip install 'sb3-rkhs[plots]'", stacklevel=2)
+    warnings.warn(
+        "matplotlib is not installed, so no policy images are logged: pip install 'sb3-rkhs[plots]'", stacklevel=2
+    )
     return False
 
 
@@ -153,7 +155,19 @@ def mean_function_image(
         panels = min(np.asarray(mean(through[None, :])).shape[1], MAX_PANELS)
         fig = Figure(figsize=(4.2 * panels, 3.4), dpi=80, layout="constrained")
         _draw_heatmaps(
-            fig, mean, lo, hi, centres, through, ref is not None, dims, bandwidth, action_low, action_high, resolution, panels
+            fig,
+            mean,
+            lo,
+            hi,
+            centres,
+            through,
+            ref is not None,
+            dims,
+            bandwidth,
+            action_low,
+            action_high,
+            resolution,
+            panels,
         )
         if d > 2:
             title = f"{title}, slice through the {'middle of the range' if ref is None else 'reference state'}"
@@ -207,7 +221,9 @@ def _draw_line(
     at_centres = np.asarray(mean(centres[:, None])) if centres.size else np.zeros((0, values.shape[1]))
     for j in range(values.shape[1]):
         (line,) = ax.plot(states, values[:, j], label=f"a[{j}]")
-        ax.scatter(centres, at_centres[:, j], color=line.get_color(), s=18, zorder=3, edgecolors="black", linewidths=0.5)
+        ax.scatter(
+            centres, at_centres[:, j], color=line.get_color(), s=18, zorder=3, edgecolors="black", linewidths=0.5
+        )
         if action_low is not None and action_high is not None:
             ax.axhline(action_low[j], color=line.get_color(), linestyle="--", linewidth=0.8)
             ax.axhline(action_high[j], color=line.get_color(), linestyle="--", linewidth=0.8)
@@ -255,7 +271,12 @@ def _draw_heatmaps(
         ax = fig.add_subplot(1, panels, j + 1)
         bounds = {} if action_low is None or action_high is None else {"vmin": action_low[j], "vmax": action_high[j]}
         image = ax.imshow(
-            values[:, :, j], origin="lower", extent=(lo[i], hi[i], lo[k], hi[k]), aspect="auto", cmap="coolwarm", **bounds
+            values[:, :, j],
+            origin="lower",
+            extent=(lo[i], hi[i], lo[k], hi[k]),
+            aspect="auto",
+            cmap="coolwarm",
+            **bounds,
         )
         fig.colorbar(image, ax=ax, shrink=0.85)
         colours = np.zeros((centres.shape[0], 4))

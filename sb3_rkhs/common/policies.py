@@ -48,7 +48,9 @@ def check_box_spaces(observation_space: spaces.Space, action_space: spaces.Space
     if len(action_space.shape) != 1:
         raise ValueError(f"the action Box must be 1-D, got shape {action_space.shape}")
     if not np.all(np.isfinite(action_space.low)) or not np.all(np.isfinite(action_space.high)):
-        raise ValueError(f"the action Box must have finite bounds, got low={action_space.low}, high={action_space.high}")
+        raise ValueError(
+            f"the action Box must have finite bounds, got low={action_space.low}, high={action_space.high}"
+        )
     if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
         raise ValueError(
             f"kernel actor-critic policies need a 1-D Box observation space, got {observation_space}; "
@@ -95,7 +97,7 @@ class BaseKernelPolicy(ABC):
     def state_gram(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
         """The scalar state kernel's Gram matrix κ(X, Y) (the kernel of the loop's baseline V)."""
 
-    def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:
+    def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:  # noqa: B027 (a no-op by default)
         """Resolve what the representation takes from the first batch of states (no-op once known).
 
         :param observations: (N, d) states of the first batch
@@ -130,7 +132,10 @@ class BaseKernelPolicy(ABC):
         try:
             obs = np.asarray(observation, dtype=np.float64)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"observation could not be converted to float64 ({exc}); expected an array of shape {self.observation_space.shape}") from exc
+            raise ValueError(
+                f"observation could not be converted to float64 ({exc}); expected an array of shape "
+                f"{self.observation_space.shape}"
+            ) from exc
         shape = self.observation_space.shape
         if obs.shape == shape:
             batch, obs = False, obs[None, :]
@@ -162,7 +167,7 @@ class BaseKernelPolicy(ABC):
         actions = np.clip(actions, self.action_low, self.action_high).astype(self.action_space.dtype)
         return (actions if batch else actions[0]), state
 
-    def set_training_mode(self, mode: bool) -> None:
+    def set_training_mode(self, mode: bool) -> None:  # noqa: B027 (SB3's API; nothing changes mode here)
         """No-op, for API parity with SB3 policies (there are no layers whose mode changes)."""
 
     @property
@@ -196,7 +201,10 @@ class BaseKernelPolicy(ABC):
             saved = th.load(path, map_location="cpu", weights_only=False)
             data, state_dict = saved["data"], saved["state_dict"]
         except Exception as exc:
-            raise ValueError(f"could not load a {cls.__name__} from {path!r}: not a policy saved by {cls.__name__}.save ({type(exc).__name__}: {exc})") from exc
+            raise ValueError(
+                f"could not load a {cls.__name__} from {path!r}: not a policy saved by {cls.__name__}.save "
+                f"({type(exc).__name__}: {exc})"
+            ) from exc
         policy = cls(**data)
         policy.load_state_dict(state_dict)
         return policy

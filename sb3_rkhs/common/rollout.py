@@ -54,7 +54,7 @@ class EpisodeBatch:
         :param values: per-step values in the batch's order
         :param fill: value of the padding after each episode's end
         """
-        out = np.full((self.n_episodes, int(self.episode_lengths.max())) + values.shape[1:], fill, dtype=float)
+        out = np.full((self.n_episodes, int(self.episode_lengths.max()), *values.shape[1:]), fill, dtype=float)
         out[self.episode_ids, self.timesteps] = values
         return out
 

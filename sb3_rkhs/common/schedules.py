@@ -24,7 +24,7 @@ def as_schedule(value: float | str | Callable[[float], float], name: str) -> Flo
         if not value.startswith("lin_"):
             raise ValueError(f"{name} must be a float, a schedule or a 'lin_X' string, got {value!r}")
         try:
-            start = float(value[len("lin_"):])
+            start = float(value[len("lin_") :])
         except ValueError as exc:
             raise ValueError(f"{name}={value!r} is not of the form 'lin_X' with X a number") from exc
         return FloatSchedule(LinearSchedule(start, 0.0, 1.0))

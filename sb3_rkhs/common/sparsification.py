@@ -45,7 +45,9 @@ class KernelSparsification:
         check_int("kmp_max_points", self.kmp_max_points, 1)
         check_int("kmp_max_candidates", self.kmp_max_candidates, 1)
         for name in ("tolerance", "grad_tolerance"):
-            check_real(name, getattr(self, name), 0.0, 1.0, high_open=True, expected="a relative KMP tolerance in [0, 1)")
+            check_real(
+                name, getattr(self, name), 0.0, 1.0, high_open=True, expected="a relative KMP tolerance in [0, 1)"
+            )
 
     @property
     def gradient_budget(self) -> int:
@@ -53,7 +55,13 @@ class KernelSparsification:
         return self.grad_max_centres if self.grad_max_centres is not None else max(1, self.max_centres // 2)
 
     def _sparsify(
-        self, kernel: SeparableKernel, points: np.ndarray, values: np.ndarray, candidates: np.ndarray, budget: int, tolerance: float
+        self,
+        kernel: SeparableKernel,
+        points: np.ndarray,
+        values: np.ndarray,
+        candidates: np.ndarray,
+        budget: int,
+        tolerance: float,
     ) -> KernelExpansion:
         """KMP fit of the function with ``values`` at ``points``, with centres among ``candidates``."""
         return fit_expansion(
@@ -73,9 +81,13 @@ class KernelSparsification:
         centres among those points."""
         return self._sparsify(kernel, points, values, points, self.gradient_budget, self.grad_tolerance)
 
-    def _sparse_step(self, function: KernelExpansion, direction: KernelExpansion, step: float, points: np.ndarray) -> KernelExpansion:
+    def _sparse_step(
+        self, function: KernelExpansion, direction: KernelExpansion, step: float, points: np.ndarray
+    ) -> KernelExpansion:
         """f + η g, sparsified back to ``max_centres`` centres among f's and g's, fitted on those
         centres and on ``points`` (where the policy acts)."""
         updated = function + step * direction
         fit_points = np.concatenate([updated.centres, points])
-        return self._sparsify(updated.kernel, fit_points, updated(fit_points), updated.centres, self.max_centres, self.tolerance)
+        return self._sparsify(
+            updated.kernel, fit_points, updated(fit_points), updated.centres, self.max_centres, self.tolerance
+        )

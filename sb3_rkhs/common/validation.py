@@ -4,6 +4,7 @@ Each check raises a ValueError that names the argument, what was expected and wh
 returns the value in its canonical type, so callers validate and convert in one line.
 """
 
+import math
 import numbers
 from typing import Any
 
@@ -53,7 +54,7 @@ def check_real(
     :param high_open: exclude ``high``
     :param expected: what the message says is expected (default: "in [low, high]" with the bounds' brackets)
     """
-    ok = isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)) and bool(np.isfinite(value))
+    ok = isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)) and math.isfinite(float(value))
     if ok:
         number = float(value)
         ok = (number > low if low_open else number >= low) and (number < high if high_open else number <= high)

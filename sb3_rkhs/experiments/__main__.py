@@ -4,7 +4,7 @@
     python -m sb3_rkhs.experiments paper --envs toy --seeds 2 --algos rkhs_ac,ppo,sac --timesteps 2000
     python -m sb3_rkhs.experiments paper --envs pendulum --seeds 5 --engine ray --address auto
     python -m sb3_rkhs.experiments budget --budgets 2,5,10,20 --seeds 10
-    python -m sb3_rkhs.experiments suite --envs Pendulum-v1,Swimmer-v5 --algos rkhs_ac:defaults,rkhs_ac,ppo:defaults --seeds 3
+    python -m sb3_rkhs.experiments suite --envs Pendulum-v1,Swimmer-v5 --algos rkhs_ac:defaults,ppo:defaults --seeds 3
     python -m sb3_rkhs.experiments report --results results
 
 ``paper`` runs algorithms × envs × seeds 0..N-1 with the paper's settings (Figures 1-4), ``budget``
@@ -22,6 +22,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
+from sb3_rkhs.experiments.comments import curve_comments
 from sb3_rkhs.experiments.configs import (
     ALL_ALGOS,
     CENTRE_PARAMETER,
@@ -35,8 +36,9 @@ from sb3_rkhs.experiments.configs import (
     run_label,
     set_folder,
 )
-from sb3_rkhs.experiments.comments import curve_comments
 from sb3_rkhs.experiments.grid import EVAL_SEEDINGS, Job, budget_grid, env_grid
+from sb3_rkhs.experiments.report import write_report
+from sb3_rkhs.experiments.runner import ENGINES, run_sweep
 
 #: the continuous-control suite that ``suite`` runs by default: standard Gymnasium and MuJoCo tasks and the paper's own
 SUITE: tuple[str, ...] = (
@@ -51,8 +53,6 @@ SUITE: tuple[str, ...] = (
 
 #: each command's default config set (an algorithm given without ``:set`` takes it)
 DEFAULT_SETS: dict[str, str] = {"paper": "paper", "budget": "paper", "suite": "zoo"}
-from sb3_rkhs.experiments.report import write_report
-from sb3_rkhs.experiments.runner import ENGINES, run_sweep
 
 
 def _names(text: str) -> list[str]:
@@ -69,28 +69,42 @@ def _integers(text: str) -> list[int]:
         raise argparse.ArgumentTypeError(f"expected comma-separated integers, got {text!r}") from exc
 
 
-def _add_sweep_options(parser: argparse.ArgumentParser, default_algos: tuple[str, ...], default_set: str, seeds: int = 10) -> None:
-    parser.add_argument("--seeds", type=int, default=seeds, help=f"number of seeds: runs use seeds 0..N-1 (default {seeds})")
+def _add_sweep_options(
+    parser: argparse.ArgumentParser, default_algos: tuple[str, ...], default_set: str, seeds: int = 10
+) -> None:
     parser.add_argument(
-        "--algos", type=_names, default=list(default_algos),
+        "--seeds", type=int, default=seeds, help=f"number of seeds: runs use seeds 0..N-1 (default {seeds})"
+    )
+    parser.add_argument(
+        "--algos",
+        type=_names,
+        default=list(default_algos),
         help=f"comma-separated algorithms, each ALGO or ALGO:SET with SET in {', '.join(CONFIG_SETS)} "
         f"(default set {default_set}; default {','.join(default_algos)})",
     )
     parser.add_argument(
-        "--timesteps", type=int, default=None,
-        help=f"env-step budget of every run (default: each env's n_timesteps in the rkhs_ac entry of the {default_set} set)",
+        "--timesteps",
+        type=int,
+        default=None,
+        help=f"env-step budget of every run (default: n_timesteps of the env's rkhs_ac entry, {default_set} set)",
     )
     parser.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
     parser.add_argument("--engine", choices=ENGINES, default="process", help="process pool or Ray tasks")
     parser.add_argument("--address", default=None, help="Ray cluster address to join (default: start Ray locally)")
     parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: one per core)")
-    parser.add_argument("--eval-every", type=int, default=None, help="env steps between evaluations (default budget/50)")
+    parser.add_argument(
+        "--eval-every", type=int, default=None, help="env steps between evaluations (default budget/50)"
+    )
     parser.add_argument("--eval-episodes", type=int, default=10, help="evaluation episodes per point (default 10)")
     parser.add_argument(
-        "--eval-seeding", choices=EVAL_SEEDINGS, default="shared",
+        "--eval-seeding",
+        choices=EVAL_SEEDINGS,
+        default="shared",
         help="shared: every run is evaluated on the same episodes; per_seed: seed k's run on its own (default shared)",
     )
-    parser.add_argument("--configs", type=Path, default=None, help="zoo config folder (default the repository's zoo_configs)")
+    parser.add_argument(
+        "--configs", type=Path, default=None, help="zoo config folder (default the repository's zoo_configs)"
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -101,7 +115,9 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
     paper = commands.add_parser("paper", help="algorithms × envs × seeds (Figures 1-4)")
     paper.add_argument(
-        "--envs", type=_names, default=list(ENVS),
+        "--envs",
+        type=_names,
+        default=list(ENVS),
         help=f"comma-separated envs: {', '.join(ENVS)} or their rkhs/* ids (default all four)",
     )
     _add_sweep_options(paper, ALL_ALGOS, DEFAULT_SETS["paper"])
@@ -109,31 +125,49 @@ def build_parser() -> argparse.ArgumentParser:
     budget.add_argument("--budgets", type=_integers, default=[2, 5, 10, 20], help="comma-separated centre budgets")
     budget.add_argument("--env", default="toy", help="the env (default toy, as in the paper)")
     _add_sweep_options(budget, CONTROLLERS, DEFAULT_SETS["budget"])
-    suite = commands.add_parser("suite", help="any registered Gymnasium ids: the defaults and zoo entries against PPO and SAC")
+    suite = commands.add_parser(
+        "suite", help="any registered Gymnasium ids: the defaults and zoo entries against PPO and SAC"
+    )
     suite.add_argument(
         "--envs", type=_names, default=list(SUITE), help=f"comma-separated Gymnasium ids (default {','.join(SUITE)})"
     )
     _add_sweep_options(suite, ("rkhs_ac:defaults", "rkhs_ac", "ppo:defaults", "ppo"), DEFAULT_SETS["suite"], seeds=3)
     report = commands.add_parser("report", help="figures and the markdown table from a results folder")
     report.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
-    comments = commands.add_parser("comments", help="the measured-curve comment of each config entry, from a results folder")
+    comments = commands.add_parser(
+        "comments", help="the measured-curve comment of each config entry, from a results folder"
+    )
     comments.add_argument("--results", type=Path, default=Path("results"), help="results folder (default results)")
-    comments.add_argument("--set", dest="config_set", choices=[s for s in CONFIG_SETS if s != "defaults"], default="zoo",
-                          help="the config set whose entries the runs trained (default zoo)")
-    comments.add_argument("--algos", type=_names, default=["rkhs_ac"], help="comma-separated algorithm keys (default rkhs_ac)")
-    comments.add_argument("--envs", type=_names, default=None, help="comma-separated envs (default: every entry of each file)")
-    comments.add_argument("--configs", type=Path, default=None, help="config folder (default the package's zoo_configs)")
+    comments.add_argument(
+        "--set",
+        dest="config_set",
+        choices=[s for s in CONFIG_SETS if s != "defaults"],
+        default="zoo",
+        help="the config set whose entries the runs trained (default zoo)",
+    )
+    comments.add_argument(
+        "--algos", type=_names, default=["rkhs_ac"], help="comma-separated algorithm keys (default rkhs_ac)"
+    )
+    comments.add_argument(
+        "--envs", type=_names, default=None, help="comma-separated envs (default: every entry of each file)"
+    )
+    comments.add_argument(
+        "--configs", type=Path, default=None, help="config folder (default the package's zoo_configs)"
+    )
     comments.add_argument("--write", action="store_true", help="write the blocks into the set's YAML files")
     return parser
 
 
 def _describe(jobs: list[Job]) -> None:
-    seen = {}
+    seen: dict[tuple[str, str, int | None], Job] = {}
     for job in jobs:
         seen.setdefault((job.label, job.env_id, job.budget), job)
     for (label, env_id, budget), job in seen.items():
         centres = "" if budget is None else f", {CENTRE_PARAMETER[job.algo]}={budget}"
-        print(f"  {label} on {env_id}{centres}: {job.timesteps:,} env steps, eval every {job.eval_every:,}; config {job.source}")
+        print(
+            f"  {label} on {env_id}{centres}: {job.timesteps:,} env steps, eval every {job.eval_every:,}; "
+            f"config {job.source}"
+        )
 
 
 def _comments(args: argparse.Namespace) -> None:
@@ -175,7 +209,10 @@ def main(argv: list[str] | None = None) -> int:
         if not config_dir.is_dir():
             raise ValueError(f"config folder {config_dir} does not exist; pass --configs")
         common = dict(
-            timesteps=args.timesteps, eval_every=args.eval_every, eval_episodes=args.eval_episodes, eval_seeding=args.eval_seeding
+            timesteps=args.timesteps,
+            eval_every=args.eval_every,
+            eval_episodes=args.eval_episodes,
+            eval_seeding=args.eval_seeding,
         )
         if args.command == "budget":
             jobs = budget_grid(args.budgets, algos, args.seeds, config_dir, resolve_env(args.env), **common)
@@ -192,7 +229,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, RuntimeError) as exc:
         parser.error(str(exc))
     if summary.failures:
-        print(f"failed: {', '.join(summary.failures)} (tracebacks in their .json; rerun the same command to retry them)")
+        print(
+            f"failed: {', '.join(summary.failures)} (tracebacks in their .json; rerun the same command to retry them)"
+        )
     print(f"report: python -m sb3_rkhs.experiments report --results {args.results}")
     return 1 if summary.failures else 0
 

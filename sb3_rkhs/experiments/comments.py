@@ -64,10 +64,12 @@ def comment(env_id: str, runs: list, source: str, points: int = 6) -> str:
     median = float(np.median(finals))
     optimum = REFERENCE_OPTIMA.get(env_id, {}).get("undiscounted")
     share = f" = {median / optimum:.0%} of the DP optimum {optimum}" if optimum else ""
-    text = (f"{env_id} measured ({source}): seeds {_seeds(seeds)}; {_k(int(runs[0][1][-1]))} env steps, deterministic "
-            f"evaluation on {spec['eval_episodes']} episodes every {_k(spec['eval_every'])} steps: final returns "
-            f"{', '.join(f'{v:.2f}' for v in finals)} (mean {np.mean(finals):.2f}, median {median:.2f}{share}; discounted "
-            f"{np.median([r[3][-1] for r in runs]):.2f}).")
+    text = (
+        f"{env_id} measured ({source}): seeds {_seeds(seeds)}; {_k(int(runs[0][1][-1]))} env steps, deterministic "
+        f"evaluation on {spec['eval_episodes']} episodes every {_k(spec['eval_every'])} steps: final returns "
+        f"{', '.join(f'{v:.2f}' for v in finals)} (mean {np.mean(finals):.2f}, median {median:.2f}{share}; discounted "
+        f"{np.median([r[3][-1] for r in runs]):.2f})."
+    )
     lengths = {len(r[1]) for r in runs}
     if len(lengths) == 1:
         steps = runs[0][1]
@@ -110,7 +112,8 @@ def curve_comments(results: Path, config_file: Path, label: str, env_ids: list[s
 
     :param results: the sweep's results folder
     :param config_file: the algorithm's YAML file in its config set
-    :param label: the runs' label (the algorithm and its config set, see :func:`~sb3_rkhs.experiments.configs.run_label`)
+    :param label: the runs' label: the algorithm and its config set
+        (:func:`~sb3_rkhs.experiments.configs.run_label`)
     :param env_ids: the entries' env ids
     :param write: write the blocks into ``config_file``
     :return: the blocks, one after the other

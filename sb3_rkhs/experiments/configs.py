@@ -238,9 +238,10 @@ def _literal(node: ast.expr, text: str) -> Any:
         items = [_literal(item, text) for item in node.elts]
         return items if isinstance(node, ast.List) else tuple(items)
     if isinstance(node, ast.Dict):
-        if any(key is None for key in node.keys):
+        keys = [key for key in node.keys if key is not None]
+        if len(keys) != len(node.keys):
             raise ValueError(f"{text!r}: ** unpacking is not supported")
-        return {_literal(key, text): _literal(value, text) for key, value in zip(node.keys, node.values)}
+        return {_literal(key, text): _literal(value, text) for key, value in zip(keys, node.values, strict=True)}
     try:
         return ast.literal_eval(node)
     except ValueError as exc:
@@ -347,7 +348,7 @@ def resolve_config(
     folder = set_folder(config_dir, config_set)
     if folder is None:
         cls = algorithm_class(algo)
-        hyperparams = {"policy": next(iter(cls.policy_aliases)) if algo in CONTROLLERS else "MlpPolicy"}
+        hyperparams: dict[str, Any] = {"policy": next(iter(cls.policy_aliases)) if algo in CONTROLLERS else "MlpPolicy"}
         source = f"{cls.__name__}'s constructor defaults"
     else:
         hyperparams, source = _set_entry(algo, env_id, folder, config_set)
@@ -369,13 +370,18 @@ def _set_entry(algo: str, env_id: str, folder: Path, config_set: str) -> tuple[d
     reference_path = folder / f"{BUDGET_ALGO}.yml"
     reference = load_entries(reference_path)
     if env_id not in reference:
-        raise ValueError(f"no {config_set} config for {algo} on {env_id}: neither {own_path} nor {reference_path} has an entry")
+        raise ValueError(
+            f"no {config_set} config for {algo} on {env_id}: neither {own_path} nor {reference_path} has an entry"
+        )
     hyperparams = copy.deepcopy(reference[env_id])
     hyperparams["policy"] = next(iter(algorithm_class(algo).policy_aliases))
     budget = hyperparams.pop("max_centres", None)
     if budget is not None:
         hyperparams = with_centre_budget(algo, hyperparams, budget)
-    return hyperparams, f"{display_path(reference_path)}[{env_id}] with policy {hyperparams['policy']} (no {own_path.name} entry)"
+    return (
+        hyperparams,
+        f"{display_path(reference_path)}[{env_id}] with policy {hyperparams['policy']} (no {own_path.name} entry)",
+    )
 
 
 def _zoo_baseline_entry(algo: str, env_id: str) -> tuple[dict[str, Any], str]:

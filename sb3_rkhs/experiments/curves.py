@@ -54,8 +54,9 @@ def episode_returns(
             active = np.flatnonzero(running)
             batch = obs[active] if normalizer is None else normalizer.normalize_obs(obs[active])
             actions, _ = model.predict(batch, deterministic=True)
-            for j, action in zip(active, actions):
-                obs[j], reward, terminated, truncated, _ = envs[j].step(action)
+            for j, action in zip(active, actions, strict=True):
+                obs[j], step_reward, terminated, truncated, _ = envs[j].step(action)
+                reward = float(step_reward)
                 returns[episodes[j]] += (reward, weight * reward)
                 running[j] = not (terminated or truncated)
             weight *= gamma
@@ -103,7 +104,7 @@ class Curve:
 
         :param threshold: the return to reach
         """
-        for steps, value in zip(self.steps, self.undiscounted):
+        for steps, value in zip(self.steps, self.undiscounted, strict=True):
             if value >= threshold:
                 return steps
         return None

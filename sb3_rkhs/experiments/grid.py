@@ -14,7 +14,14 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sb3_rkhs.experiments.configs import CENTRE_PARAMETER, RunConfig, resolve_config, run_label, short_name, with_centre_budget
+from sb3_rkhs.experiments.configs import (
+    CENTRE_PARAMETER,
+    RunConfig,
+    resolve_config,
+    run_label,
+    short_name,
+    with_centre_budget,
+)
 
 #: discount of the discounted evaluation return
 EVAL_GAMMA = 0.99
@@ -163,7 +170,18 @@ def env_grid(
             config = resolve_config(algo, env_id, config_dir, timesteps, config_set=config_set)
             every = eval_interval(int(config.hyperparams["n_timesteps"]), eval_every)
             jobs += [
-                Job(algo, env_id, seed, config.hyperparams, config.source, every, eval_episodes, None, config_set, eval_seeding)
+                Job(
+                    algo,
+                    env_id,
+                    seed,
+                    config.hyperparams,
+                    config.source,
+                    every,
+                    eval_episodes,
+                    None,
+                    config_set,
+                    eval_seeding,
+                )
                 for seed in range(seeds)
             ]
     return jobs
@@ -207,7 +225,9 @@ def budget_grid(
             source = f"{config.source}, with {CENTRE_PARAMETER[algo]}={int(budget)}"
             every = eval_interval(int(hyperparams["n_timesteps"]), eval_every)
             jobs += [
-                Job(algo, env_id, seed, hyperparams, source, every, eval_episodes, int(budget), config_set, eval_seeding)
+                Job(
+                    algo, env_id, seed, hyperparams, source, every, eval_episodes, int(budget), config_set, eval_seeding
+                )
                 for seed in range(seeds)
             ]
     return jobs

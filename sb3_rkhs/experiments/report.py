@@ -173,7 +173,7 @@ def _pm(mean_and_se: tuple[float, float]) -> str:
 
 
 def _iqm_text(value: float, ci: tuple[float, float], n: int) -> str:
-    """"IQM [low, high]", without the interval for a single seed."""
+    """ "IQM [low, high]", without the interval for a single seed."""
     return f"{value:.2f}" + (f" [{ci[0]:.2f}, {ci[1]:.2f}]" if n > 1 else "")
 
 
@@ -184,7 +184,8 @@ def markdown_table(rows: list[Summary]) -> str:
     """
     lines = [
         "| controller | seeds | final return (mean ± s.e.) | IQM [95% CI] | % of optimum "
-        f"| env steps to {TARGET:.0%} of optimum | final discounted return (mean ± s.e.) | wall seconds | env steps used |",
+        f"| env steps to {TARGET:.0%} of optimum | final discounted return (mean ± s.e.) | wall seconds | env "
+        "steps used |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
@@ -216,7 +217,9 @@ def common_budget_table(by_algo: dict[str, list[Run]], optimum: float | None) ->
         "|---|---:|---:|---:|---:|",
     ]
     for algo in _algo_order(set(by_algo)):
-        values = np.array([float(hold(run.curve.steps, run.curve.undiscounted, np.array([common]))[0]) for run in by_algo[algo]])
+        values = np.array(
+            [float(hold(run.curve.steps, run.curve.undiscounted, np.array([common]))[0]) for run in by_algo[algo]]
+        )
         percent = "—" if optimum is None else f"{100.0 * values.mean() / optimum:.1f}%"
         iqm_text = _iqm_text(float(iqm(values)), bootstrap_ci(values), values.size)
         lines.append(f"| {algo} | {values.size} | {_pm(mean_se(values))} | {iqm_text} | {percent} |")
@@ -235,19 +238,24 @@ def noise_note(rows: list[Summary]) -> str:
     single = [r.algo for r in (best, second) if r.n < 2]
     if single:
         return f"Noise cannot be judged: {' and '.join(single)} ha{'ve' if len(single) > 1 else 's'} only one seed."
-    span = f"{best.algo} [{best.ci[0]:.2f}, {best.ci[1]:.2f}] and {second.algo} [{second.ci[0]:.2f}, {second.ci[1]:.2f}]"
+    span = (
+        f"{best.algo} [{best.ci[0]:.2f}, {best.ci[1]:.2f}] and {second.algo} [{second.ci[0]:.2f}, {second.ci[1]:.2f}]"
+    )
     if intervals_overlap(best.ci, second.ci):
         tied = [r.algo for r in ranked[1:] if intervals_overlap(best.ci, r.ci)]
         return (
             f"Within noise: the best two by IQM, {span}, have overlapping 95% CIs; "
             f"controllers within noise of {best.algo}: {', '.join(tied)}."
         )
-    return f"Beyond noise: {best.algo} leads {second.algo}, the second best by IQM; their 95% CIs do not overlap ({span})."
+    return (
+        f"Beyond noise: {best.algo} leads {second.algo}, the second best by IQM; their 95% CIs do not overlap ({span})."
+    )
 
 
 def _algo_order(labels: set[str]) -> list[str]:
     """Labels in the order of :data:`~sb3_rkhs.experiments.configs.ALL_ALGOS` (each algorithm's zoo
     label, then its other sets'), then any others."""
+
     def rank(label: str) -> tuple[int, str]:
         algo = label.split("-", 1)[0]
         return (ALL_ALGOS.index(algo) if algo in ALL_ALGOS else len(ALL_ALGOS), label)
@@ -266,7 +274,7 @@ def aggregate(xs: list[list[float]], ys: list[list[float]]) -> tuple[np.ndarray,
     end = min(x[-1] for x in xs)
     grid = np.unique(np.concatenate([np.asarray(x, dtype=float) for x in xs]))
     grid = grid[grid <= end]
-    values = np.stack([hold(x, y, grid) for x, y in zip(xs, ys)])
+    values = np.stack([hold(x, y, grid) for x, y in zip(xs, ys, strict=True)])
     mean = values.mean(axis=0)
     se = values.std(axis=0, ddof=1) / np.sqrt(len(xs)) if len(xs) > 1 else np.full_like(mean, np.nan)
     return grid, mean, se
@@ -294,10 +302,14 @@ def plot_curves(env_id: str, by_algo: dict[str, list[Run]], optimum: float | Non
     for axis, attribute, label in ((axes[0], "iterations", "iteration"), (axes[1], "steps", "env steps")):
         for algo in _algo_order(set(by_algo)):
             runs = by_algo[algo]
-            grid, mean, se = aggregate([getattr(r.curve, attribute) for r in runs], [r.curve.undiscounted for r in runs])
+            grid, mean, se = aggregate(
+                [getattr(r.curve, attribute) for r in runs], [r.curve.undiscounted for r in runs]
+            )
             (line,) = axis.plot(grid, mean, drawstyle="steps-post", label=f"{algo} ({len(runs)})")
             if len(runs) > 1:
-                axis.fill_between(grid, mean - se, mean + se, step="post", color=line.get_color(), alpha=0.2, linewidth=0)
+                axis.fill_between(
+                    grid, mean - se, mean + se, step="post", color=line.get_color(), alpha=0.2, linewidth=0
+                )
         if optimum is not None:
             axis.axhline(optimum, color="black", linestyle="--", linewidth=1, label="DP optimum")
         axis.set_xlabel(label)
@@ -383,7 +395,11 @@ def group_runs(runs: list[Run]) -> tuple[dict[str, dict[str, list[Run]]], dict[s
 
 def _seed_text(runs: list[Run]) -> str:
     seeds = sorted({r.seed for r in runs})
-    return f"{seeds[0]}–{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 1 else ", ".join(map(str, seeds))
+    return (
+        f"{seeds[0]}–{seeds[-1]}"
+        if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 1
+        else ", ".join(map(str, seeds))
+    )
 
 
 def _budget_text(runs: list[Run]) -> str:
@@ -440,13 +456,16 @@ def write_report(results: Path) -> str:
             "",
             *([common, ""] if (common := common_budget_table(by_algo, optimum)) else []),
             "Configs:",
-            *[f"- {algo}: {by_algo[algo][0].source or 'unknown (no status JSON)'}" for algo in _algo_order(set(by_algo))],
+            *[
+                f"- {algo}: {by_algo[algo][0].source or 'unknown (no status JSON)'}"
+                for algo in _algo_order(set(by_algo))
+            ],
         ]
-    for env_id, by_algo in sorted(budget.items()):
+    for env_id, by_budget in sorted(budget.items()):
         optimum = REFERENCE_OPTIMA.get(env_id, {}).get("undiscounted")
         figure = Path("figures") / f"budget_{short_name(env_id)}.png"
-        plot_budget(env_id, by_algo, optimum, results / figure)
-        env_runs = [r for per in by_algo.values() for rs in per.values() for r in rs]
+        plot_budget(env_id, by_budget, optimum, results / figure)
+        env_runs = [r for per in by_budget.values() for rs in per.values() for r in rs]
         lines += [
             "",
             f"## Centre budget on {env_id}",
@@ -456,7 +475,7 @@ def write_report(results: Path) -> str:
             "",
             f"![{env_id} centre budget]({figure.as_posix()})",
             "",
-            budget_table(by_algo),
+            budget_table(by_budget),
         ]
     text = "\n".join(lines) + "\n"
     with atomic_open(results / "report.md") as f:

@@ -22,7 +22,7 @@ import tempfile
 import threading
 import time
 import traceback
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Generator, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -120,14 +120,19 @@ def execute(job: Job) -> RunResult:
                 "return_discounted": discounted,
             }
             for steps, iteration, seconds, undiscounted, discounted in zip(
-                curve.steps, curve.iterations, curve.seconds, curve.undiscounted, curve.discounted
+                curve.steps, curve.iterations, curve.seconds, curve.undiscounted, curve.discounted, strict=True
             )
         ]
         return RunResult(job, "done", rows, started=started, finished=time.time(), host=host)
     except Exception as exc:  # recorded, not raised: the sweep goes on
         return RunResult(
-            job, "failed", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc(),
-            started=started, finished=time.time(), host=host,
+            job,
+            "failed",
+            error=f"{type(exc).__name__}: {exc}",
+            traceback=traceback.format_exc(),
+            started=started,
+            finished=time.time(),
+            host=host,
         )
 
 
@@ -313,8 +318,10 @@ def run_sweep(
         log(f"{summary.skipped} of {len(jobs)} runs already finished in {results}: skipping them")
     stale = [job.name for job in pending if (read_status(job.status_path(results)) or {}).get("state") == "done"]
     if stale:
-        log(f"{len(stale)} finished runs were made with other settings (config, budget or evaluation): rerunning "
-            f"and overwriting them: {', '.join(stale)}")
+        log(
+            f"{len(stale)} finished runs were made with other settings (config, budget or evaluation): rerunning "
+            f"and overwriting them: {', '.join(stale)}"
+        )
     if not pending:
         return summary
     log(f"running {len(pending)} runs with engine {engine} ({workers if address is None else 'cluster'} workers)")
@@ -340,7 +347,7 @@ def run_sweep(
 WORKER_PRELOAD = ["sb3_rkhs", "sb3_rkhs.experiments.runner", "rl_zoo3.exp_manager", "stable_baselines3"]
 
 
-def _run_process(jobs: list[Job], workers: int, address: str | None) -> Iterator[RunResult]:
+def _run_process(jobs: list[Job], workers: int, address: str | None) -> Generator[RunResult, None, None]:
     """Results in completion order from a process pool.
 
     The workers are forked from a clean single-threaded fork server (never from the driver, whose
@@ -358,9 +365,9 @@ def _run_process(jobs: list[Job], workers: int, address: str | None) -> Iterator
                     result = failed(futures[future], exc)
                 yield result
         except BaseException:  # interrupted: finished runs are recorded; drop the queued ones, stop the running ones
-            workers = dict(getattr(pool, "_processes", None) or {})  # shutdown() forgets them
+            processes = dict(getattr(pool, "_processes", None) or {})  # shutdown() forgets them
             pool.shutdown(wait=False, cancel_futures=True)
-            _terminate_workers(workers)
+            _terminate_workers(processes)
             raise
 
 
@@ -403,7 +410,7 @@ def _sigterm_raises() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
-def _run_ray(jobs: list[Job], workers: int, address: str | None) -> Iterator[RunResult]:
+def _run_ray(jobs: list[Job], workers: int, address: str | None) -> Generator[RunResult, None, None]:
     """Results in completion order from Ray tasks (one CPU each); joins ``address`` or starts Ray locally."""
     try:
         import ray

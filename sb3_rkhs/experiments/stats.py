@@ -6,6 +6,8 @@ confidence interval is the 2.5 and 97.5 percentiles of the IQMs of seeds resampl
 replacement, drawn from a fixed seed so that a report is reproducible.
 """
 
+from collections.abc import Sequence
+
 import numpy as np
 
 #: bootstrap resamples of :func:`bootstrap_ci`
@@ -78,7 +80,7 @@ def intervals_overlap(a: tuple[float, float], b: tuple[float, float]) -> bool:
     return a[0] <= b[1] and b[0] <= a[1]
 
 
-def hold(x: np.ndarray | list[float], y: np.ndarray | list[float], grid: np.ndarray) -> np.ndarray:
+def hold(x: np.ndarray | Sequence[float], y: np.ndarray | Sequence[float], grid: np.ndarray) -> np.ndarray:
     """Zero-order hold: at each grid point, the value of the latest point at or before it.
 
     A learning curve evaluated at ``x`` is the policy's return until its next evaluation, so this

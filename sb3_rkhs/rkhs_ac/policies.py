@@ -9,13 +9,13 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from sb3_rkhs.common.bandwidth import StateBandwidthMixin
+from sb3_rkhs.common.bandwidth import ExpansionPolicyMixin, StateBandwidthMixin
 from sb3_rkhs.common.policies import BaseGaussianPolicy
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
 
 
-class RKHSPolicy(StateBandwidthMixin, BaseGaussianPolicy):
+class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
     """Gaussian policy with an RKHS mean function, for Box observation and action spaces.
 
     :param observation_space: Box observation space (1-D)
@@ -87,7 +87,9 @@ class RKHSPolicy(StateBandwidthMixin, BaseGaussianPolicy):
             return np.zeros((observations.shape[0], self.action_dim))
         return self.expansion(observations)
 
-    def log_prob_gradient(self, observations: np.ndarray, actions: np.ndarray, weights: np.ndarray | None = None) -> KernelExpansion:
+    def log_prob_gradient(
+        self, observations: np.ndarray, actions: np.ndarray, weights: np.ndarray | None = None
+    ) -> KernelExpansion:
         """The functional gradient of Σ_t w_t log π(a_t|s_t) in H_K (paper eq. 9).
 
         ∇_h log π(a|s) = K(s, ·) Σ⁻¹(a − h(s)): one centre s with coefficient Σ⁻¹(a − c − h(s)), so
@@ -124,4 +126,4 @@ class RKHSPolicy(StateBandwidthMixin, BaseGaussianPolicy):
             return
         self.expansion = None
         self.set_bandwidth(bandwidth)
-        self.expansion = KernelExpansion(self.kernel, centres, coefs)
+        self.expansion = KernelExpansion(self.function.kernel, centres, coefs)

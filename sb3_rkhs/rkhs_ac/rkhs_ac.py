@@ -177,7 +177,7 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
         self._start_state = batch.observations[0].copy()  # every collection starts from env.reset()
 
     def _action_correlation(self) -> np.ndarray | None:
-        return self.policy.kernel.B
+        return self.policy.function.kernel.B
 
     def _gradient_direction(self, batch: EpisodeBatch, weights: np.ndarray) -> KernelExpansion:
         """Eq. 12 (Σ_t weights_t ∇_h log π(a_t|s_t), paper eq. 9) or the natural gradient (the critic's
@@ -185,31 +185,31 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
         ``grad_max_centres`` by KMP."""
         obs = batch.observations
         if self.gradient == "natural":
-            gradient = KernelExpansion(self.policy.kernel, obs, self._score_coefficients(batch, weights))
+            gradient = KernelExpansion(self.policy.function.kernel, obs, self._score_coefficients(batch, weights))
         else:
             gradient = self.policy.log_prob_gradient(obs, batch.actions, weights)
-        return self._sparse_gradient(self.policy.kernel, obs, gradient(obs))
+        return self._sparse_gradient(self.policy.function.kernel, obs, gradient(obs))
 
     def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
         return direction(observations)
 
     def _stepped_policy(self, direction: KernelExpansion, step: float) -> RKHSPolicy:
-        return self.policy.with_mean(self.policy.expansion + step * direction)
+        return self.policy.with_mean(self.policy.function + step * direction)
 
     def _apply_step(self, direction: KernelExpansion, step: float, batch: EpisodeBatch) -> None:
         """h ← h + η ĝ, then KMP back to ``max_centres`` on the old centres, the new ones and the batch's states."""
-        self.policy.expansion = self._sparse_step(self.policy.expansion, direction, step, batch.observations)
+        self.policy.expansion = self._sparse_step(self.policy.function, direction, step, batch.observations)
 
     def _log_update(self, direction: KernelExpansion) -> None:
         self.logger.record("train/grad_rkhs_norm", direction.norm())
-        self.logger.record("train/h_rkhs_norm", self.policy.expansion.norm())
+        self.logger.record("train/h_rkhs_norm", self.policy.function.norm())
         if not (self.plot_interval and (self._n_iterations - 1) % int(self.plot_interval) == 0):
             return
         if not any(isinstance(output, TensorBoardOutputFormat) for output in self.logger.output_formats):
             return
         tensorboard_only = ("stdout", "log", "json", "csv")
         if self.policy.n_centres > 0:
-            norms = plotting.coefficient_norms(self.policy.expansion.coefs)
+            norms = plotting.coefficient_norms(self.policy.function.coefs)
             self.logger.record("policy/coef_norms", th.as_tensor(norms), exclude=tensorboard_only)
         if plotting.matplotlib_available():
             image = plotting.policy_mean_image(self.policy, self._start_state)

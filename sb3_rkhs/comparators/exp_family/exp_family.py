@@ -28,10 +28,10 @@ from scipy.special import logsumexp
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_rkhs.common.base import BaseKernelActorCritic
+from sb3_rkhs.common.constants import SCALE_EPS
 from sb3_rkhs.common.critic import CriticFit
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.sparsification import KernelSparsification
-from sb3_rkhs.common.constants import SCALE_EPS
 from sb3_rkhs.comparators.exp_family.policies import ExpFamilyPolicy
 from sb3_rkhs.expansion import KernelExpansion
 
@@ -183,7 +183,11 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
         assert self._rng is not None
         n_grid = self.policy.grid.shape[0]
         total = observations.shape[0] * n_grid
-        flat = np.arange(total) if total <= self.kmp_max_points else np.sort(self._rng.choice(total, self.kmp_max_points, replace=False))
+        flat = (
+            np.arange(total)
+            if total <= self.kmp_max_points
+            else np.sort(self._rng.choice(total, self.kmp_max_points, replace=False))
+        )
         state, action = np.divmod(flat, n_grid)
         return np.hstack([observations[state], self.policy.grid[action]]), state, action
 
@@ -194,7 +198,7 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
             weights = weights / self.policy.temperature
         points, state, action = self._grid_points(obs)
         values = self.policy.score_values_on_grid(obs, batch.actions, weights, obs)[state, action]
-        return self._sparse_gradient(self.policy.kernel, points, values[:, None])
+        return self._sparse_gradient(self.policy.function.kernel, points, values[:, None])
 
     def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
         """(N, G) change of f per unit step at every state and grid action."""
@@ -211,17 +215,24 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
         policy, obs, actions = self.policy, batch.observations, batch.actions
         tau = policy.temperature
         logits, deltas = policy.grid_values(policy.expansion, obs) / tau, policy.grid_values(direction, obs) / tau
-        own, own_delta = policy.pair_values(policy.expansion, obs, actions) / tau, policy.pair_values(direction, obs, actions) / tau
-        candidates = own[None] + steps[:, None] * own_delta[None] - logsumexp(logits[None] + steps[:, None, None] * deltas[None], axis=2)
+        own, own_delta = (
+            policy.pair_values(policy.expansion, obs, actions) / tau,
+            policy.pair_values(direction, obs, actions) / tau,
+        )
+        candidates = (
+            own[None]
+            + steps[:, None] * own_delta[None]
+            - logsumexp(logits[None] + steps[:, None, None] * deltas[None], axis=2)
+        )
         return candidates - (own - logsumexp(logits, axis=1))[None]
 
     def _stepped_policy(self, direction: KernelExpansion, step: float) -> ExpFamilyPolicy:
-        return self.policy.with_function(self.policy.expansion + step * direction)
+        return self.policy.with_function(self.policy.function + step * direction)
 
     def _apply_step(self, direction: KernelExpansion, step: float, batch: EpisodeBatch) -> None:
         """f ← f + η ĝ, then KMP back to ``max_centres`` on f's centres and the batch's states × grid."""
         grid_points, _, _ = self._grid_points(batch.observations)
-        self.policy.expansion = self._sparse_step(self.policy.expansion, direction, step, grid_points)
+        self.policy.expansion = self._sparse_step(self.policy.function, direction, step, grid_points)
 
     def _update_exploration(self, batch: EpisodeBatch, fit: CriticFit) -> None:
         """τ follows σ's rule relative to σ's starting value σ₀ (decay, schedule, or a step on log τ),
@@ -243,4 +254,4 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
 
     def _log_update(self, direction: KernelExpansion) -> None:
         self.logger.record("train/grad_rkhs_norm", direction.norm())
-        self.logger.record("train/f_rkhs_norm", self.policy.expansion.norm())
+        self.logger.record("train/f_rkhs_norm", self.policy.function.norm())

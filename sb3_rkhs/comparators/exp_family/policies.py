@@ -33,7 +33,7 @@ import numpy as np
 from gymnasium import spaces
 from scipy.special import logsumexp, softmax
 
-from sb3_rkhs.common.bandwidth import StateBandwidthMixin, resolve_bandwidth
+from sb3_rkhs.common.bandwidth import ExpansionPolicyMixin, StateBandwidthMixin, resolve_bandwidth
 from sb3_rkhs.common.policies import BaseKernelPolicy
 from sb3_rkhs.common.validation import check_int, check_positive
 from sb3_rkhs.expansion import KernelExpansion
@@ -48,11 +48,11 @@ PRODUCT_KERNELS = ("rbf", "gaussian", "laplacian")
 
 def action_grid_points(low: np.ndarray, high: np.ndarray, n_per_dim: int) -> np.ndarray:
     """(n_per_dim^m, m) points of the regular grid over the box [low, high], bounds included."""
-    axes = [np.linspace(lo, hi, n_per_dim) for lo, hi in zip(low, high)]
+    axes = [np.linspace(lo, hi, n_per_dim) for lo, hi in zip(low, high, strict=True)]
     return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, low.shape[0])
 
 
-class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
+class ExpFamilyPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseKernelPolicy):
     """π_f(a|s) ∝ exp(f(s, a)/τ) on an action grid, with f in the RKHS of κ_S ⊗ κ_A.
 
     :param observation_space: Box observation space (1-D)
@@ -88,11 +88,17 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         check_int("action_grid", action_grid, 2)
         self.sigma_init = check_positive("sigma_init", sigma_init, "a positive fraction of the action half-range")
         if isinstance(action_bandwidth, str) and action_bandwidth != "range":
-            raise ValueError(f"action_bandwidth must be a positive float, an array or 'range', got {action_bandwidth!r}")
+            raise ValueError(
+                f"action_bandwidth must be a positive float, an array or 'range', got {action_bandwidth!r}"
+            )
         self.action_grid = int(action_grid)
         self.grid = action_grid_points(self.action_low, self.action_high, self.action_grid)
         self._action_bandwidth_option = action_bandwidth
-        self.action_bandwidth = resolve_bandwidth(action_bandwidth, self.bandwidth_scale, self.action_low, self.action_high)
+        action_bandwidth_array = resolve_bandwidth(
+            action_bandwidth, self.bandwidth_scale, self.action_low, self.action_high
+        )
+        assert action_bandwidth_array is not None  # the action box is bounded: "range" and numbers resolve at once
+        self.action_bandwidth = action_bandwidth_array
         self.action_kernel = ScalarKernel(kernel, self.action_bandwidth)
         self._grid_gram = self.action_kernel(self.grid)
         self._grid_distance = np.sum(((self.grid - self.action_centre) / self.action_half_range) ** 2, axis=1)
@@ -147,7 +153,7 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         return float(np.exp(self.log_sigma[0]))
 
     @temperature.setter
-    def temperature(self, value: float) -> None:
+    def temperature(self, value: float | np.ndarray) -> None:
         value = float(np.asarray(value, dtype=np.float64).reshape(-1)[0])
         if not (np.isfinite(value) and value > 0):
             raise ValueError(f"the temperature must be positive and finite, got {value}")
@@ -159,7 +165,7 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         return np.exp(self.log_sigma)
 
     @sigma.setter
-    def sigma(self, value: np.ndarray) -> None:
+    def sigma(self, value: float | np.ndarray) -> None:
         self.temperature = value
 
     # ----------------------------------------------------------------- f on the grid
@@ -171,16 +177,18 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         if function is None or function.n_centres == 0:
             return np.zeros((observations.shape[0], self.grid.shape[0]))
         centres, alpha = function.centres, function.coefs[:, 0]
-        per_centre = alpha[:, None] * self.action_kernel(centres[:, self.obs_dim:], self.grid)
-        return self.state_kernel(observations, centres[:, : self.obs_dim]) @ per_centre
+        per_centre = alpha[:, None] * self.action_kernel(centres[:, self.obs_dim :], self.grid)
+        return self.resolved_state_kernel()(observations, centres[:, : self.obs_dim]) @ per_centre
 
-    def pair_values(self, function: KernelExpansion | None, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
+    def pair_values(
+        self, function: KernelExpansion | None, observations: np.ndarray, actions: np.ndarray
+    ) -> np.ndarray:
         """(N,) values g(s_t, a_t) of a function on S × A at state-action pairs."""
         if function is None or function.n_centres == 0:
             return np.zeros(observations.shape[0])
         centres, alpha = function.centres, function.coefs[:, 0]
-        state = self.state_kernel(observations, centres[:, : self.obs_dim])
-        return (state * self.action_kernel(actions, centres[:, self.obs_dim:])) @ alpha
+        state = self.resolved_state_kernel()(observations, centres[:, : self.obs_dim])
+        return (state * self.action_kernel(actions, centres[:, self.obs_dim :])) @ alpha
 
     def logits(self, observations: np.ndarray) -> np.ndarray:
         """(N, G) f(s, b_j)/τ."""
@@ -230,7 +238,7 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
         :param at: (M, d) states at which to evaluate, on the whole grid
         """
         _, centred = self._centred_action_features(observations, actions)
-        return self.state_kernel(at, observations) @ (weights[:, None] * centred)
+        return self.resolved_state_kernel()(at, observations) @ (weights[:, None] * centred)
 
     def compatible_gram(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """(N, N) ⟨ψ_t, ψ_t'⟩ = κ_S(s_t, s_t') [κ_A(a_t, a_t') − a_tᵀ P_t' − P_tᵀ a_t' + P_tᵀ K_GG P_t'] (closed form),
@@ -274,4 +282,4 @@ class ExpFamilyPolicy(StateBandwidthMixin, BaseKernelPolicy):
             self._resolve_bandwidth(None)
             return
         self.set_bandwidth(bandwidth)
-        self.expansion = KernelExpansion(self.kernel, centres, coefs)
+        self.expansion = KernelExpansion(self.function.kernel, centres, coefs)

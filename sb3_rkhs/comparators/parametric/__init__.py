@@ -6,4 +6,10 @@ from sb3_rkhs.comparators.parametric.parametric import (
 )
 from sb3_rkhs.comparators.parametric.policies import ParametricPolicy
 
-__all__ = ["NaturalActorCritic", "ParametricActorCritic", "ParametricCentresActorCritic", "ParametricDirection", "ParametricPolicy"]
+__all__ = [
+    "NaturalActorCritic",
+    "ParametricActorCritic",
+    "ParametricCentresActorCritic",
+    "ParametricDirection",
+    "ParametricPolicy",
+]

@@ -280,7 +280,7 @@ class ParametricActorCritic(GaussianKernelActorCritic):
         if self.adapt_centres:
             direction.centres = np.einsum("tk,jk,tjl->jl", coefs, policy.weights, policy.centre_gradient(obs))
             if not self.natural:
-                direction.centres = direction.centres * policy.kernel.bandwidth**2
+                direction.centres = direction.centres * policy.resolved_state_kernel().bandwidth ** 2
         if self.natural:
             direction = self._as_direction(self.natural_direction(obs, direction.vector()))
         return direction
@@ -288,7 +288,7 @@ class ParametricActorCritic(GaussianKernelActorCritic):
     def _as_direction(self, vector: np.ndarray) -> ParametricDirection:
         """Split a θ-ordered vector into the weights' and the centres' parts."""
         n, m = self.policy.weights.shape
-        centres = vector[n * m:].reshape(n, -1) if self.adapt_centres else None
+        centres = vector[n * m :].reshape(n, -1) if self.adapt_centres else None
         return ParametricDirection(vector[: n * m].reshape(n, m), centres)
 
     def _direction_values(self, direction: ParametricDirection, observations: np.ndarray) -> np.ndarray:
@@ -296,11 +296,14 @@ class ParametricActorCritic(GaussianKernelActorCritic):
         policy = self.policy
         values = policy.features(observations) @ direction.weights
         if direction.centres is not None:
-            values = values + np.einsum("tjl,jl,jk->tk", policy.centre_gradient(observations), direction.centres, policy.weights)
+            values = values + np.einsum(
+                "tjl,jl,jk->tk", policy.centre_gradient(observations), direction.centres, policy.weights
+            )
         return values
 
     def _stepped_policy(self, direction: ParametricDirection, step: float) -> ParametricPolicy:
         policy = self.policy
+        assert policy.centres is not None  # placed at construction or from the first batch, before any step
         centres = policy.centres if direction.centres is None else policy.centres + step * direction.centres
         return policy.with_parameters(policy.weights + step * direction.weights, centres)
 
@@ -308,7 +311,9 @@ class ParametricActorCritic(GaussianKernelActorCritic):
         stepped = self._stepped_policy(direction, step)
         self.policy.weights, self.policy.centres = stepped.weights, stepped.centres
 
-    def _candidate_log_ratios(self, batch: EpisodeBatch, direction: ParametricDirection, steps: np.ndarray) -> np.ndarray:
+    def _candidate_log_ratios(
+        self, batch: EpisodeBatch, direction: ParametricDirection, steps: np.ndarray
+    ) -> np.ndarray:
         """Exact log-ratios of every candidate: linear in the step for fixed centres (the loop's default),
         otherwise each candidate policy (moved centres included) is evaluated on the batch."""
         if direction.centres is None:

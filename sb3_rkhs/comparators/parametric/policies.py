@@ -62,10 +62,10 @@ def box_centres(low: np.ndarray, high: np.ndarray, n: int, mode: str, rng: np.ra
     """
     d = low.shape[0]
     if mode == "grid":
-        k = int(round(n ** (1.0 / d)))
+        k = round(n ** (1.0 / d))
         if k**d != n:
             raise ValueError(f"centres='grid' needs n_centres = k^d for an integer k (d={d}), got {n}; use 'lhs'")
-        axes = [low[l] + (np.arange(k) + 0.5) * (high[l] - low[l]) / k for l in range(d)]
+        axes = [low[dim] + (np.arange(k) + 0.5) * (high[dim] - low[dim]) / k for dim in range(d)]
         return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(n, d)
     strata = np.stack([rng.permutation(n) for _ in range(d)], axis=1)
     return low + (strata + 0.5) / n * (high - low)
@@ -107,8 +107,10 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
         super().__init__(observation_space, action_space, sigma_init=sigma_init, seed=seed)
         self._init_bandwidth_options(kernel, bandwidth, bandwidth_scale)
         check_int("n_centres", n_centres, 1)
-        init_scale = 0.0 if init_scale is None else check_real(
-            "init_scale", init_scale, 0.0, expected="a finite fraction >= 0 of the action half-range"
+        init_scale = (
+            0.0
+            if init_scale is None
+            else check_real("init_scale", init_scale, 0.0, expected="a finite fraction >= 0 of the action half-range")
         )
         low = observation_space.low.astype(np.float64)
         high = observation_space.high.astype(np.float64)
@@ -120,7 +122,7 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
                 raise ValueError(f"centres must be one of {CENTRE_MODES} or an (n, d) array, got {centres!r}")
             mode = centres
             if mode == "auto":
-                k = int(round(n_centres ** (1.0 / self.obs_dim)))
+                k = round(n_centres ** (1.0 / self.obs_dim))
                 mode = ("grid" if k**self.obs_dim == n_centres else "lhs") if bounded else "batch"
             if mode in ("grid", "lhs"):
                 if not bounded:
@@ -130,7 +132,9 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
             mode = "array"
             given = np.array(centres, dtype=np.float64)
             if given.shape != (n_centres, self.obs_dim) or not np.all(np.isfinite(given)):
-                raise ValueError(f"centres must be a finite array of shape ({n_centres}, {self.obs_dim}), got shape {given.shape}")
+                raise ValueError(
+                    f"centres must be a finite array of shape ({n_centres}, {self.obs_dim}), got shape {given.shape}"
+                )
             self.centres = given
         self.centre_mode = mode
         self._centres_option = centres
@@ -182,7 +186,12 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
         }
 
     def _describe(self) -> dict[str, Any]:
-        return {**self._kernel_description(), "n_centres": self.n_centres, "centres": repr(self.centre_mode), **super()._describe()}
+        return {
+            **self._kernel_description(),
+            "n_centres": self.n_centres,
+            "centres": repr(self.centre_mode),
+            **super()._describe(),
+        }
 
     def features(self, observations: np.ndarray) -> np.ndarray:
         """Φ(S) = κ(S, C), the (N, n) features of eq. 19."""
