@@ -9,7 +9,7 @@ import numbers
 
 import numpy as np
 
-from sb3_rkhs.kernels import SeparableKernel
+from sb3_rkhs.kernels import SeparableKernel, row_chunks
 
 
 def unique_rows(X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -101,7 +101,7 @@ class KernelExpansion:
         return X
 
     def evaluate(self, X: np.ndarray) -> np.ndarray:
-        """h(X) = κ(X, C) α B.
+        """h(X) = κ(X, C) α B, formed in row chunks when κ(X, C) is large (:func:`~sb3_rkhs.kernels.row_chunks`).
 
         :param X: (N, d) inputs
         :return: (N, m) values
@@ -109,7 +109,11 @@ class KernelExpansion:
         X = self._check_inputs(X)
         if self.n_centres == 0:
             return np.zeros((X.shape[0], self.action_dim))
-        return self.kernel(X, self.centres) @ (self.coefs @ self.kernel.B)
+        weights = self.coefs @ self.kernel.B
+        chunks = row_chunks(X.shape[0], self.n_centres)
+        if len(chunks) == 1:
+            return self.kernel(X, self.centres) @ weights
+        return np.concatenate([self.kernel(X[chunk], self.centres) @ weights for chunk in chunks])
 
     __call__ = evaluate
 

@@ -21,6 +21,21 @@ from sb3_rkhs.common.validation import check_int, check_matrix
 
 _SQRT3 = float(np.sqrt(3.0))
 
+#: kernel blocks are formed in row chunks of at most this many entries (32 MiB of float64), so that
+#: evaluating a function on many points, or the critic on a whole batch, needs bounded memory
+CHUNK_ENTRIES = 2**22
+
+
+def row_chunks(n_rows: int, n_cols: int) -> list[slice]:
+    """Slices of ``range(n_rows)`` whose blocks of ``n_cols`` columns have at most
+    :data:`CHUNK_ENTRIES` entries each (one slice when the whole block is that small).
+
+    :param n_rows: rows of the block
+    :param n_cols: columns of the block
+    """
+    step = max(1, CHUNK_ENTRIES // max(1, n_cols))
+    return [slice(start, min(n_rows, start + step)) for start in range(0, n_rows, step)] or [slice(0, 0)]
+
 
 def _check_pair(X: np.ndarray, Y: np.ndarray | None) -> tuple[np.ndarray, np.ndarray | None]:
     """Validate X and Y (Y may be None) and check that their feature counts agree.

@@ -200,8 +200,14 @@ def matching_pursuit(
     )
 
 
-def _subsample(n: int, limit: int | None, rng: np.random.Generator) -> np.ndarray:
-    """Sorted indices of ``limit`` of n rows drawn without replacement (all rows when n ≤ limit)."""
+def subsample(n: int, limit: int | None, rng: np.random.Generator) -> np.ndarray:
+    """Sorted indices of ``limit`` of n rows drawn without replacement (all rows when n ≤ limit or
+    limit is None, without drawing from ``rng``).
+
+    :param n: number of rows
+    :param limit: the most rows to keep (None: all)
+    :param rng: the generator of the draw
+    """
     if limit is None or n <= limit:
         return np.arange(n)
     return np.sort(rng.choice(n, size=limit, replace=False))
@@ -257,7 +263,7 @@ def fit_expansion(
             check_int(name, limit, 1)
     rng = np.random.default_rng(0) if rng is None else rng
 
-    keep = _subsample(X.shape[0], max_points, rng)
+    keep = subsample(X.shape[0], max_points, rng)
     X, Y = X[keep], Y[keep]
     if candidates is None:
         candidates = X
@@ -266,7 +272,7 @@ def fit_expansion(
         if candidates.shape[1] != X.shape[1]:
             raise ValueError(f"candidates have {candidates.shape[1]} features but X has {X.shape[1]}")
     candidates = candidates[unique_rows(candidates)[0]]
-    candidates = candidates[_subsample(candidates.shape[0], max_candidates, rng)]
+    candidates = candidates[subsample(candidates.shape[0], max_candidates, rng)]
     if X.shape[0] == 0 or candidates.shape[0] == 0:
         return KernelExpansion.zeros(kernel, X.shape[1])
     tol = max(

@@ -262,12 +262,13 @@ def test_parametric_compatible_gram_is_the_gram_of_the_score_features(cls):
             features[t] += noise[t, k] * finite_difference(
                 lambda th, t=t, k=k: policy_at(policy, th, with_centres).mean(obs[t : t + 1])[0, k], theta.copy()
             )
-    np.testing.assert_allclose(
-        model._compatible_gram(batch, model._state_gram(batch.observations)),
-        features @ features.T,
-        rtol=1e-6,
-        atol=1e-8,
-    )
+    factors = model._compatible_factors(batch)
+    expected = features @ features.T
+    np.testing.assert_allclose(factors.gram(None, None, model._state_gram(obs)), expected, rtol=1e-6, atol=1e-8)
+    # a block of it (rows × a subset of columns), as the critic forms it on large batches
+    rows, cols = np.array([0, 2, 5]), np.array([1, 2, 6])
+    block = factors.gram(rows, cols, model._state_gram(obs[rows], obs[cols]))
+    np.testing.assert_allclose(block, expected[np.ix_(rows, cols)], rtol=1e-6, atol=1e-8)
 
 
 def test_parac_candidate_log_ratios_are_exact_for_every_step():
@@ -450,6 +451,9 @@ def test_rkhs1_compatible_gram_is_the_inner_product_of_the_score_features():
     features = [score_expansion(policy, obs[t : t + 1], actions[t : t + 1], np.ones(1)) for t in range(len(obs))]
     brute = np.array([[fi.inner(fj) for fj in features] for fi in features])
     np.testing.assert_allclose(policy.compatible_gram(obs, actions), brute, rtol=1e-9, atol=1e-12)
+    rows, cols = np.array([0, 3]), np.array([1, 3, 4])
+    block = policy.compatible_factors(obs, actions).gram(rows, cols, policy.state_gram(obs[rows], obs[cols]))
+    np.testing.assert_allclose(block, brute[np.ix_(rows, cols)], rtol=1e-9, atol=1e-12)
 
 
 def test_rkhs1_candidate_log_ratios_are_exact():

@@ -14,8 +14,9 @@ from gymnasium import spaces
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from stable_baselines3 import PPO
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
+from sb3_rkhs import RKHSActorCritic
 from sb3_rkhs.common.sparsification import KernelSparsification
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
@@ -330,3 +331,58 @@ def test_kmp_says_in_the_log_when_it_drops_dependent_columns(caplog):
     assert np.all(np.isfinite(result.coefs))
     assert result.dependent.size > 0
     assert any("dependent" in record.getMessage() for record in caplog.records)
+
+
+# ---------------------------------------------------------------------------------------- bounded memory
+def test_the_critic_on_a_subset_of_a_large_batch_equals_the_direct_computation(algo):
+    """Past critic_max_points, the critic is fitted on a random subset and evaluated on the whole
+    batch in chunks: the advantages equal K(all, subset) β computed in one piece."""
+    model = algo(critic_max_points=30)
+    model.learn(4 * H_TOY)  # resolves the kernel on a first batch
+    callback = CallbackList([])
+    callback.init_callback(model)
+    batch = model.collect_rollouts(callback)
+    model._prepare_policy(batch)
+    returns = np.random.default_rng(0).normal(size=batch.n_steps)
+    points = np.sort(np.random.default_rng(1).choice(batch.n_steps, 30, replace=False))
+    factors = model._compatible_factors(batch)
+    fit = model._fit_critic_on_points(batch, factors, returns, points)
+    obs = batch.observations
+    sub = model._fit_critic(
+        model._state_gram(obs[points]), factors.gram(points, points, model._state_gram(obs[points])), returns[points]
+    )
+    cross = model._state_gram(obs, obs[points])
+    np.testing.assert_allclose(
+        fit.advantages, factors.gram(np.arange(batch.n_steps), points, cross) @ sub.weights, rtol=1e-10, atol=1e-12
+    )
+    np.testing.assert_allclose(fit.values, sub.value_mean + cross @ sub.weights, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(fit.advantages[points], sub.advantages, rtol=1e-9, atol=1e-12)
+    assert np.count_nonzero(fit.weights) <= 30 and np.all(
+        fit.weights[np.setdiff1d(np.arange(batch.n_steps), points)] == 0
+    )
+    # and a learning run with it stays finite
+    model.learn(2 * 4 * H_TOY)
+    assert all(np.all(np.isfinite(v.numpy())) for v in model.policy.state_dict().values())
+
+
+def test_a_critic_too_large_for_the_machine_is_refused_before_any_allocation():
+    with pytest.raises(
+        ValueError, match=r"critic_max_points=10000000 would need about .* GiB .* more than this machine's"
+    ):
+        RKHSActorCritic("RKHSPolicy", TOY, critic_max_points=10_000_000)
+
+
+def test_evaluating_a_large_expansion_in_chunks_equals_one_piece(monkeypatch):
+    import sb3_rkhs.expansion as expansion_module
+    import sb3_rkhs.kernels as kernels_module
+
+    rng = np.random.default_rng(3)
+    kernel = SeparableKernel(ScalarKernel("rbf", 0.7), action_dim=2)
+    f = KernelExpansion(kernel, rng.normal(size=(50, 3)), rng.normal(size=(50, 2)))
+    X = rng.normal(size=(400, 3))
+    whole = f(X)
+    monkeypatch.setattr(kernels_module, "CHUNK_ENTRIES", 1000)  # 20 rows per chunk
+    assert len(kernels_module.row_chunks(400, 50)) == 20
+    np.testing.assert_allclose(
+        expansion_module.KernelExpansion(kernel, f.centres, f.coefs)(X), whole, rtol=1e-12, atol=1e-14
+    )

@@ -41,16 +41,20 @@ from stable_baselines3.common.utils import FloatSchedule, safe_mean
 from threadpoolctl import threadpool_limits
 
 from sb3_rkhs.common.constants import SEED_BOUND
-from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CriticFit, fit_critic
+from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CompatibleFactors, CriticFit, fit_critic
 from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
 from sb3_rkhs.common.policies import BaseKernelPolicy, PolicyStateError, check_box_spaces
 from sb3_rkhs.common.rollout import EpisodeBatch, discounted_returns
 from sb3_rkhs.common.schedules import SIGMA_MODES, as_schedule
-from sb3_rkhs.common.validation import check_choice, check_int, check_positive, check_real
+from sb3_rkhs.common.validation import check_choice, check_int, check_memory, check_positive, check_real
+from sb3_rkhs.kernels import row_chunks
 
 SelfBaseKernelActorCritic = TypeVar("SelfBaseKernelActorCritic", bound="BaseKernelActorCritic")
 
 STEP_SIZE_MODES = ("importance", "line_search")
+
+#: square float64 matrices the critic fit holds at once: κ_S, the compatible Gram, their sum and its factor
+CRITIC_GRAMS = 4
 GRADIENTS = ("vanilla", "natural")
 
 #: arguments of other SB3 algorithms that have no place here, with what plays their part; a
@@ -127,6 +131,9 @@ class BaseKernelActorCritic(BaseAlgorithm):
     :param critic: ``"ridge"`` or ``"kmp"`` (kernel matching pursuit) fit of the compatible critic
     :param critic_ridge: ridge of the critic fit, in units of the return variance
     :param critic_max_centres: budget of points of the KMP critic
+    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (drawn
+        without replacement when the batch has more), so that its Gram matrices stay bounded
+        (M² float64 each); the advantages of all steps come from that fit
     :param gradient: ``"vanilla"`` (paper eq. 12, coefficients Â(z_t)∇ log π(a_t|s_t)) or
         ``"natural"`` (the compatible critic's weights, the natural gradient; Kakade 2001)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated, not terminated
@@ -191,6 +198,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         critic: str = "ridge",
         critic_ridge: float = 0.1,
         critic_max_centres: int = 200,
+        critic_max_points: int = 4000,
         gradient: str = "vanilla",
         bootstrap_truncated: bool = True,
         n_threads: int | None = 1,
@@ -240,6 +248,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self.critic = critic
         self.critic_ridge = critic_ridge
         self.critic_max_centres = critic_max_centres
+        self.critic_max_points = critic_max_points
         self.gradient = gradient
         self.bootstrap_truncated = bootstrap_truncated
         self.n_threads = n_threads
@@ -270,6 +279,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
         check_int("n_step_candidates", self.n_step_candidates, 1)
         check_int("line_search_episodes", self.line_search_episodes, 1)
         check_int("critic_max_centres", self.critic_max_centres, 1)
+        check_int("critic_max_points", self.critic_max_points, 1)
+        check_memory("critic_max_points", self.critic_max_points, CRITIC_GRAMS, self.critic_max_points)
         check_real("min_ess_fraction", self.min_ess_fraction, 0.0, 1.0)
         check_real("sigma_decay", self.sigma_decay, 0.0, 1.0, low_open=True)
         check_positive("sigma_min", self.sigma_min, "a positive fraction of the action half-range")
@@ -470,11 +481,11 @@ class BaseKernelActorCritic(BaseAlgorithm):
         return self.policy.state_gram(observations, other)
 
     @abstractmethod
-    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
-        """(N, N) Gram matrix of the critic's compatible kernel on the batch.
+    def _compatible_factors(self, batch: EpisodeBatch) -> CompatibleFactors:
+        """What the critic's compatible Gram matrix on this batch is built from (see
+        :class:`~sb3_rkhs.common.critic.CompatibleFactors`), computed once per batch.
 
         :param batch: the iteration's episodes
-        :param state_gram: κ(S, S) on the batch's states (for representations that reuse it)
         """
 
     @abstractmethod
@@ -647,6 +658,53 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self._value_centres = observations[keep].copy()
         self._value_weights = fit.weights[keep].copy()
 
+    def _fit_critic(self, state_gram: np.ndarray, compat_gram: np.ndarray, returns: np.ndarray) -> CriticFit:
+        """The joint baseline and compatible critic fit on one set of points (see :func:`fit_critic`)."""
+        return fit_critic(
+            state_gram,
+            compat_gram,
+            returns,
+            baseline=self.baseline,
+            method=self.critic,
+            ridge=self.critic_ridge,
+            max_atoms=self.critic_max_centres,
+            rng=self._rng,
+        )
+
+    def _critic_points(self, n_steps: int) -> np.ndarray | None:
+        """The batch points the critic is fitted on: all of them (None) up to ``critic_max_points``,
+        else that many drawn without replacement (sorted), so that its Gram matrices stay bounded."""
+        if n_steps <= self.critic_max_points:
+            return None
+        assert self._rng is not None
+        return np.sort(self._rng.choice(n_steps, self.critic_max_points, replace=False))
+
+    def _fit_critic_on_points(
+        self, batch: EpisodeBatch, factors: CompatibleFactors, returns: np.ndarray, points: np.ndarray
+    ) -> CriticFit:
+        """The critic fitted on a subset of the batch and evaluated on all of it, in row chunks.
+
+        The fit is the kernel regression on ``points`` (M × M Gram matrices); the advantages and
+        values at every batch step come from its weights, through N × M blocks formed
+        :data:`~sb3_rkhs.kernels.CHUNK_ENTRIES` entries at a time. The weights of the
+        other steps are zero, so the natural gradient and the stored baseline live on ``points``.
+        """
+        obs = batch.observations
+        at_points = obs[points]
+        state_gram = self._state_gram(at_points)
+        sub = self._fit_critic(state_gram, factors.gram(points, points, state_gram), returns[points])
+        n = batch.n_steps
+        advantages, values = np.empty(n), np.full(n, sub.value_mean)
+        for chunk in row_chunks(n, points.size):
+            rows = np.arange(n)[chunk]
+            block = self._state_gram(obs[rows], at_points)
+            advantages[rows] = factors.gram(rows, points, block) @ sub.weights
+            if self.baseline == "kernel":
+                values[rows] += block @ sub.weights
+        weights = np.zeros(n)
+        weights[points] = sub.weights
+        return CriticFit(advantages, values, weights, sub.value_mean, sub.r2, sub.n_atoms)
+
     def estimate_gradient(self, batch: EpisodeBatch) -> GradientEstimate:
         """Steps 2–5 of Algorithm 1 on a batch: returns, baseline, compatible critic and the direction.
 
@@ -656,17 +714,13 @@ class BaseKernelActorCritic(BaseAlgorithm):
         obs = batch.observations
         bootstrap = self._values(batch.final_observations) if self.bootstrap_truncated else None
         returns = discounted_returns(batch, self.gamma, bootstrap)
-        state_gram = self._state_gram(obs)
-        fit = fit_critic(
-            state_gram,
-            self._compatible_gram(batch, state_gram),
-            returns,
-            baseline=self.baseline,
-            method=self.critic,
-            ridge=self.critic_ridge,
-            max_atoms=self.critic_max_centres,
-            rng=self._rng,
-        )
+        factors = self._compatible_factors(batch)
+        fit_points = self._critic_points(batch.n_steps)
+        if fit_points is None:
+            state_gram = self._state_gram(obs)
+            fit = self._fit_critic(state_gram, factors.gram(None, None, state_gram), returns)
+        else:
+            fit = self._fit_critic_on_points(batch, factors, returns, fit_points)
         self._store_value_function(obs, fit)
         weights = fit.weights if self.gradient == "natural" else fit.advantages / batch.n_steps
         direction = self._gradient_direction(batch, weights)

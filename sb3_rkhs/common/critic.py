@@ -14,6 +14,7 @@ so the ridge has the same meaning at every iteration. Targets are standardised f
 
 import logging
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from scipy.linalg import LinAlgError, cho_factor, cho_solve
@@ -30,15 +31,33 @@ JITTER_RETRIES = 8
 CRITIC_METHODS = ("ridge", "kmp")
 
 
-def compatible_gram(state_gram: np.ndarray, noise: np.ndarray, B: np.ndarray | None = None) -> np.ndarray:
-    """Gram matrix of the compatible kernel: ``state_gram ∘ (U B Uᵀ)``.
+def compatible_gram(
+    state_gram: np.ndarray, noise: np.ndarray, B: np.ndarray | None = None, noise_cols: np.ndarray | None = None
+) -> np.ndarray:
+    """Gram matrix of the compatible kernel: ``state_gram ∘ (U B Vᵀ)``, with V = U unless given.
 
-    :param state_gram: (N, N) scalar kernel κ(S, S) (or the parametric features' Φ Φᵀ)
+    :param state_gram: (N, M) scalar kernel κ(S, S') (or the parametric features' Φ Φ'ᵀ)
     :param noise: (N, m) rows u_t (Σ⁻¹(a_t − h(s_t)), or its whitened form)
     :param B: (m, m) PSD action-correlation matrix; identity when None
+    :param noise_cols: (M, m) the columns' rows v_j (None: the square Gram matrix, V = U)
     """
-    action_gram = noise @ noise.T if B is None else noise @ B @ noise.T
+    other = noise if noise_cols is None else noise_cols
+    action_gram = noise @ other.T if B is None else noise @ B @ other.T
     return state_gram * action_gram
+
+
+class CompatibleFactors(Protocol):
+    """What a representation computes once per batch so that any block of the critic's compatible
+    Gram matrix can be formed (the whole of it, or rows × a subset of fitting points)."""
+
+    def gram(self, rows: np.ndarray | None, cols: np.ndarray | None, state_gram: np.ndarray) -> np.ndarray:
+        """The block of the compatible Gram matrix.
+
+        :param rows: batch indices of the rows (None: all, with ``cols`` None too: the square matrix)
+        :param cols: batch indices of the columns
+        :param state_gram: κ(S_rows, S_cols), the state kernel's block
+        """
+        ...
 
 
 @dataclass

@@ -8,6 +8,7 @@ only how h is represented and moved (:meth:`~GaussianKernelActorCritic._gradient
 """
 
 from abc import abstractmethod
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,41 @@ from sb3_rkhs.common.schedules import log_sigma_gradient
 
 #: ``sigma_mode="gradient"`` caps σ at this many action half-ranges (wider noise is clipped by the box anyway)
 SIGMA_MAX_FRACTION = 2.0
+
+
+def _take(array: np.ndarray, index: np.ndarray | None) -> np.ndarray:
+    return array if index is None else array[index]
+
+
+@dataclass
+class GaussianCompatibleFactors:
+    """The compatible kernel of a Gaussian policy on a batch: (state factor) ∘ (Z B Zᵀ) (+ E Eᵀ).
+
+    :param noise: (N, m) standardised noise Z = (a − mean)/σ
+    :param B: (m, m) action-correlation matrix (None: identity)
+    :param state_features: (N, p) features whose Gram is the state factor, or None for the state
+        kernel's block passed to :meth:`gram`
+    :param extra_features: (N, q) features whose Gram is added as it is, or None
+    """
+
+    noise: np.ndarray
+    B: np.ndarray | None
+    state_features: np.ndarray | None = None
+    extra_features: np.ndarray | None = None
+
+    def gram(self, rows: np.ndarray | None, cols: np.ndarray | None, state_gram: np.ndarray) -> np.ndarray:
+        """The rows × cols block of the compatible Gram matrix (the whole square one for None, None)."""
+        if self.state_features is None:
+            state_factor = state_gram
+        else:
+            state_factor = _take(self.state_features, rows) @ _take(self.state_features, cols).T
+        square = rows is None and cols is None
+        gram = compatible_gram(
+            state_factor, _take(self.noise, rows), self.B, None if square else _take(self.noise, cols)
+        )
+        if self.extra_features is not None:
+            gram = gram + _take(self.extra_features, rows) @ _take(self.extra_features, cols).T
+        return gram
 
 
 class GaussianKernelActorCritic(BaseKernelActorCritic):
@@ -48,20 +84,32 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
         """The (m, m) matrix B of the compatible kernel's action factor (None: identity)."""
         return None
 
-    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray) -> np.ndarray:
-        """The state factor of the compatible kernel: κ(S, S) for an RKHS mean (Φ Φᵀ for a parametric one).
+    def _compatible_state_features(self, observations: np.ndarray) -> np.ndarray | None:
+        """Features Φ whose Gram Φ Φᵀ is the compatible kernel's state factor (a parametric mean's),
+        or None for the state kernel κ itself (an RKHS mean).
 
         :param observations: the batch's states
-        :param state_gram: κ(S, S) on them
         """
-        return state_gram
+        return None
+
+    def _compatible_extra_features(self, batch: EpisodeBatch, noise: np.ndarray) -> np.ndarray | None:
+        """Further compatible features added to the Gram as they are (ParaC's centre parameters), or None.
+
+        :param batch: the iteration's episodes
+        :param noise: (N, m) the standardised noise (a − mean)/σ of the batch
+        """
+        return None
 
     # ----------------------------------------------------------------- the loop's hooks
-    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
-        """Gram matrix of the compatible kernel on the batch, from the standardised noise (a − mean)/σ."""
+    def _compatible_factors(self, batch: EpisodeBatch) -> "GaussianCompatibleFactors":
+        """The compatible kernel's factors on the batch, from the standardised noise (a − mean)/σ."""
         noise = self.policy.standardized_noise(batch.observations, batch.actions)
-        state_factor = self._compatible_state_gram(batch.observations, state_gram)
-        return compatible_gram(state_factor, noise, self._action_correlation())
+        return GaussianCompatibleFactors(
+            noise,
+            self._action_correlation(),
+            self._compatible_state_features(batch.observations),
+            self._compatible_extra_features(batch, noise),
+        )
 
     def _score_coefficients(self, batch: EpisodeBatch, weights: np.ndarray) -> np.ndarray:
         """(N, m) per-step coefficients of the direction: weights_t Σ⁻¹(a_t − h(s_t)) (vanilla), or

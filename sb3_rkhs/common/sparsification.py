@@ -6,12 +6,14 @@ squared approximation error by less than ``tolerance`` times the target's square
 fitting points (0 keeps adding atoms up to the budget).
 """
 
+from collections.abc import Callable
+
 import numpy as np
 
 from sb3_rkhs.common.validation import check_int, check_real
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import SeparableKernel
-from sb3_rkhs.matching_pursuit import fit_expansion
+from sb3_rkhs.matching_pursuit import fit_expansion, subsample
 
 
 class KernelSparsification:
@@ -76,10 +78,33 @@ class KernelSparsification:
             rng=self._rng,
         )
 
-    def _sparse_gradient(self, kernel: SeparableKernel, points: np.ndarray, values: np.ndarray) -> KernelExpansion:
-        """The gradient, known by its ``values`` at ``points``, sparsified to :attr:`gradient_budget`
-        centres among those points."""
-        return self._sparsify(kernel, points, values, points, self.gradient_budget, self.grad_tolerance)
+    def _sparse_gradient(
+        self, kernel: SeparableKernel, points: np.ndarray, values_at: Callable[[np.ndarray], np.ndarray]
+    ) -> KernelExpansion:
+        """The gradient sparsified to :attr:`gradient_budget` centres among ``points``, fitted on at
+        most ``kmp_max_points`` of them.
+
+        The fitting points are drawn first, and the gradient is evaluated there only
+        (``values_at(indices)``, an (n, m) array): a gradient with a centre per batch step is never
+        evaluated on the whole batch, which would need an N × N kernel block.
+
+        :param kernel: the kernel of the expansion to fit
+        :param points: (N, ·) candidate centres and fitting points
+        :param values_at: the gradient's values at ``points[indices]``
+        """
+        assert self._rng is not None
+        keep = subsample(points.shape[0], self.kmp_max_points, self._rng)
+        return fit_expansion(
+            kernel,
+            points[keep],
+            values_at(keep),
+            candidates=points,
+            max_centres=self.gradient_budget,
+            rel_tol=self.grad_tolerance,
+            max_points=None,
+            max_candidates=self.kmp_max_candidates,
+            rng=self._rng,
+        )
 
     def _sparse_step(
         self, function: KernelExpansion, direction: KernelExpansion, step: float, points: np.ndarray

@@ -6,6 +6,7 @@ returns the value in its canonical type, so callers validate and convert in one 
 
 import math
 import numbers
+import os
 from typing import Any
 
 import numpy as np
@@ -88,3 +89,29 @@ def check_matrix(value: Any, name: str, shape: str) -> np.ndarray:
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must contain only finite values")
     return array
+
+
+def physical_memory() -> int | None:
+    """The machine's physical memory in bytes (None where the OS does not say)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE")) * int(os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+def check_memory(name: str, rows: int, n_matrices: int, cols: int) -> None:
+    """A ValueError, before anything is allocated, if ``n_matrices`` float64 arrays of ``rows × cols``
+    would not fit in the machine's physical memory (a setting that would otherwise end in the OOM killer).
+
+    :param name: the setting that sizes the arrays
+    :param rows: rows of each array
+    :param n_matrices: arrays held at once
+    :param cols: columns of each array
+    """
+    needed = 8 * n_matrices * int(rows) * int(cols)
+    available = physical_memory()
+    if available is not None and needed > available:
+        raise ValueError(
+            f"{name}={rows} would need about {needed / 2**30:.1f} GiB for {n_matrices} float64 arrays of "
+            f"{rows} × {cols}, more than this machine's {available / 2**30:.1f} GiB: lower it"
+        )

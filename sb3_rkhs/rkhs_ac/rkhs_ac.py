@@ -57,6 +57,7 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
     :param critic: ``"ridge"`` or ``"kmp"`` (kernel matching pursuit) fit of the compatible critic
     :param critic_ridge: ridge of the critic fit, in units of the return variance
     :param critic_max_centres: budget of points of the KMP critic
+    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset drawn without replacement beyond it), so that its Gram matrices stay bounded
     :param gradient: ``"vanilla"`` (paper eq. 12, coefficients Â(z_t)Σ⁻¹(a_t − h(s_t))) or
         ``"natural"`` (the compatible critic's weights, the natural gradient; Kakade 2001)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated, not terminated
@@ -106,6 +107,7 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
         critic: str = "ridge",
         critic_ridge: float = 0.1,
         critic_max_centres: int = 200,
+        critic_max_points: int = 4000,
         gradient: str = "vanilla",
         bootstrap_truncated: bool = True,
         max_centres: int = 100,
@@ -143,6 +145,7 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
             critic=critic,
             critic_ridge=critic_ridge,
             critic_max_centres=critic_max_centres,
+            critic_max_points=critic_max_points,
             gradient=gradient,
             bootstrap_truncated=bootstrap_truncated,
             n_threads=n_threads,
@@ -188,7 +191,7 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
             gradient = KernelExpansion(self.policy.function.kernel, obs, self._score_coefficients(batch, weights))
         else:
             gradient = self.policy.log_prob_gradient(obs, batch.actions, weights)
-        return self._sparse_gradient(self.policy.function.kernel, obs, gradient(obs))
+        return self._sparse_gradient(self.policy.function.kernel, obs, lambda keep: gradient(obs[keep]))
 
     def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
         return direction(observations)

@@ -29,11 +29,12 @@ from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
 from sb3_rkhs.common.base import BaseKernelActorCritic
 from sb3_rkhs.common.constants import SCALE_EPS
-from sb3_rkhs.common.critic import CriticFit
+from sb3_rkhs.common.critic import CompatibleFactors, CriticFit
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.sparsification import KernelSparsification
 from sb3_rkhs.comparators.exp_family.policies import ExpFamilyPolicy
 from sb3_rkhs.expansion import KernelExpansion
+from sb3_rkhs.matching_pursuit import subsample
 
 #: ``sigma_mode="gradient"`` caps the temperature τ here (τ = 1 is where f starts)
 TEMPERATURE_MAX = 2.0
@@ -68,6 +69,7 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
     :param critic: ``"ridge"`` or ``"kmp"``
     :param critic_ridge: ridge of the critic fit
     :param critic_max_centres: budget of points of the KMP critic
+    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset drawn without replacement beyond it), so that its Gram matrices stay bounded
     :param gradient: ``"vanilla"`` or ``"natural"`` (the compatible critic's weights)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated
     :param max_centres: centre budget of f
@@ -111,6 +113,7 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
         critic: str = "ridge",
         critic_ridge: float = 0.1,
         critic_max_centres: int = 200,
+        critic_max_points: int = 4000,
         gradient: str = "vanilla",
         bootstrap_truncated: bool = True,
         max_centres: int = 100,
@@ -147,6 +150,7 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
             critic=critic,
             critic_ridge=critic_ridge,
             critic_max_centres=critic_max_centres,
+            critic_max_points=critic_max_points,
             gradient=gradient,
             bootstrap_truncated=bootstrap_truncated,
             n_threads=n_threads,
@@ -172,8 +176,8 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
         self._validate_sparsification()
 
     # ----------------------------------------------------------------- representation hooks
-    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
-        return self.policy.compatible_gram(batch.observations, batch.actions)
+    def _compatible_factors(self, batch: EpisodeBatch) -> CompatibleFactors:
+        return self.policy.compatible_factors(batch.observations, batch.actions)
 
     def _grid_points(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Joint points (s_t, b_k) of the batch's states × the grid, subsampled to ``kmp_max_points``.
@@ -182,12 +186,7 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
         """
         assert self._rng is not None
         n_grid = self.policy.grid.shape[0]
-        total = observations.shape[0] * n_grid
-        flat = (
-            np.arange(total)
-            if total <= self.kmp_max_points
-            else np.sort(self._rng.choice(total, self.kmp_max_points, replace=False))
-        )
+        flat = subsample(observations.shape[0] * n_grid, self.kmp_max_points, self._rng)
         state, action = np.divmod(flat, n_grid)
         return np.hstack([observations[state], self.policy.grid[action]]), state, action
 
@@ -197,8 +196,11 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
         if self.gradient != "natural":
             weights = weights / self.policy.temperature
         points, state, action = self._grid_points(obs)
-        values = self.policy.score_values_on_grid(obs, batch.actions, weights, obs)[state, action]
-        return self._sparse_gradient(self.policy.function.kernel, points, values[:, None])
+        # the gradient on the grid at the states of the points only (not an N × N block)
+        states, position = np.unique(state, return_inverse=True)
+        at = obs if states.size == obs.shape[0] else obs[states]
+        values = self.policy.score_values_on_grid(obs, batch.actions, weights, at)[position.reshape(-1), action]
+        return self._sparse_gradient(self.policy.function.kernel, points, lambda keep: values[keep, None])
 
     def _direction_values(self, direction: KernelExpansion, observations: np.ndarray) -> np.ndarray:
         """(N, G) change of f per unit step at every state and grid action."""

@@ -27,6 +27,7 @@ Choices (documented):
   point nearest the centre of the action box.
 """
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -37,7 +38,7 @@ from sb3_rkhs.common.bandwidth import ExpansionPolicyMixin, StateBandwidthMixin,
 from sb3_rkhs.common.policies import BaseKernelPolicy
 from sb3_rkhs.common.validation import check_int, check_positive
 from sb3_rkhs.expansion import KernelExpansion
-from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
+from sb3_rkhs.kernels import ScalarKernel, SeparableKernel, row_chunks
 
 #: logits within this relative distance of the largest count as tied for the greedy action
 TIE_TOLERANCE = 1e-12
@@ -50,6 +51,43 @@ def action_grid_points(low: np.ndarray, high: np.ndarray, n_per_dim: int) -> np.
     """(n_per_dim^m, m) points of the regular grid over the box [low, high], bounds included."""
     axes = [np.linspace(lo, hi, n_per_dim) for lo, hi in zip(low, high, strict=True)]
     return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, low.shape[0])
+
+
+@dataclass
+class ExpFamilyCompatibleFactors:
+    """⟨ψ_t, ψ_t'⟩ = κ_S(s_t, s_t') [κ_A(a_t, a_t') − A_tᵀ P_t' − P_tᵀ A_t' + P_tᵀ K_GG P_t'] (closed form),
+    with A_t = κ_A(a_t, grid), P_t the grid probabilities and K_GG = κ_A(grid, grid).
+
+    :param action_kernel: κ_A
+    :param actions: (N, m) the batch's actions
+    :param grid_kernel: (N, G) A, the actions' kernel row on the grid
+    :param probs: (N, G) P, the grid probabilities at the batch's states
+    :param grid_gram: (G, G) K_GG
+    """
+
+    action_kernel: ScalarKernel
+    actions: np.ndarray
+    grid_kernel: np.ndarray
+    probs: np.ndarray
+    grid_gram: np.ndarray
+
+    def gram(self, rows: np.ndarray | None, cols: np.ndarray | None, state_gram: np.ndarray) -> np.ndarray:
+        """The rows × cols block of the compatible Gram matrix (the whole square one for None, None)."""
+        if rows is None and cols is None:
+            probs = self.probs
+            cross = self.grid_kernel @ probs.T
+            action_part = self.action_kernel(self.actions) - cross - cross.T + probs @ self.grid_gram @ probs.T
+            return state_gram * action_part
+        r = slice(None) if rows is None else rows
+        c = slice(None) if cols is None else cols
+        p_r, p_c = self.probs[r], self.probs[c]
+        action_part = (
+            self.action_kernel(self.actions[r], self.actions[c])
+            - self.grid_kernel[r] @ p_c.T
+            - p_r @ self.grid_kernel[c].T
+            + p_r @ self.grid_gram @ p_c.T
+        )
+        return state_gram * action_part
 
 
 class ExpFamilyPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseKernelPolicy):
@@ -238,15 +276,24 @@ class ExpFamilyPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseKernelPolic
         :param at: (M, d) states at which to evaluate, on the whole grid
         """
         _, centred = self._centred_action_features(observations, actions)
-        return self.resolved_state_kernel()(at, observations) @ (weights[:, None] * centred)
+        weighted = weights[:, None] * centred
+        kernel = self.resolved_state_kernel()
+        chunks = row_chunks(at.shape[0], observations.shape[0])
+        if len(chunks) == 1:
+            return kernel(at, observations) @ weighted
+        return np.concatenate([kernel(at[chunk], observations) @ weighted for chunk in chunks])
+
+    def compatible_factors(self, observations: np.ndarray, actions: np.ndarray) -> "ExpFamilyCompatibleFactors":
+        """The compatible kernel's factors on a batch: the actions, their kernel row on the grid and
+        the grid probabilities (see :class:`ExpFamilyCompatibleFactors`)."""
+        probs, _ = self._centred_action_features(observations, actions)
+        return ExpFamilyCompatibleFactors(
+            self.action_kernel, actions, self.action_kernel(actions, self.grid), probs, self._grid_gram
+        )
 
     def compatible_gram(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """(N, N) ⟨ψ_t, ψ_t'⟩ = κ_S(s_t, s_t') [κ_A(a_t, a_t') − a_tᵀ P_t' − P_tᵀ a_t' + P_tᵀ K_GG P_t'] (closed form),
-        with a_t = κ_A(a_t, grid), P_t the grid probabilities and K_GG = κ_A(grid, grid)."""
-        probs, _ = self._centred_action_features(observations, actions)
-        cross = self.action_kernel(actions, self.grid) @ probs.T
-        action_part = self.action_kernel(actions) - cross - cross.T + probs @ self._grid_gram @ probs.T
-        return self.state_gram(observations) * action_part
+        """(N, N) ⟨ψ_t, ψ_t'⟩ on a batch (see :class:`ExpFamilyCompatibleFactors`)."""
+        return self.compatible_factors(observations, actions).gram(None, None, self.state_gram(observations))
 
     def temperature_score(self, observations: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """(N,) ∂ log π(a|s)/∂ log τ = −(f(s, a) − E_{b∼π} f(s, b))/τ."""

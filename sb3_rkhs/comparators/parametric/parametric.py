@@ -83,6 +83,7 @@ class ParametricActorCritic(GaussianKernelActorCritic):
     :param critic: ``"ridge"`` or ``"kmp"``
     :param critic_ridge: ridge of the critic fit
     :param critic_max_centres: budget of points of the KMP critic
+    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset drawn without replacement beyond it), so that its Gram matrices stay bounded
     :param gradient: ``"vanilla"`` or ``"natural"`` (the compatible critic's weights)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated
     :param natural: take the natural gradient F⁻¹∇ (Nat) instead of the Euclidean one
@@ -126,6 +127,7 @@ class ParametricActorCritic(GaussianKernelActorCritic):
         critic: str = "ridge",
         critic_ridge: float = 0.1,
         critic_max_centres: int = 200,
+        critic_max_points: int = 4000,
         gradient: str = "vanilla",
         bootstrap_truncated: bool = True,
         natural: bool = False,
@@ -159,6 +161,7 @@ class ParametricActorCritic(GaussianKernelActorCritic):
             critic=critic,
             critic_ridge=critic_ridge,
             critic_max_centres=critic_max_centres,
+            critic_max_points=critic_max_points,
             gradient=gradient,
             bootstrap_truncated=bootstrap_truncated,
             n_threads=n_threads,
@@ -223,25 +226,18 @@ class ParametricActorCritic(GaussianKernelActorCritic):
         return kwargs
 
     # ----------------------------------------------------------------- representation hooks
-    def _compatible_state_gram(self, observations: np.ndarray, state_gram: np.ndarray) -> np.ndarray:
-        """Φ Φᵀ: the compatible features of W are φ(s) ⊗ Σ⁻¹(a − h(s))."""
-        phi = self.policy.features(observations)
-        return phi @ phi.T
+    def _compatible_state_features(self, observations: np.ndarray) -> np.ndarray:
+        """Φ: the compatible features of W are φ(s) ⊗ Σ^{-1/2}(a − h(s)), whose Gram is (Φ Φᵀ) ∘ (Z Zᵀ)."""
+        return self.policy.features(observations)
 
-    def _compatible_gram(self, batch: EpisodeBatch, state_gram: np.ndarray) -> np.ndarray:
-        """Gram matrix of the compatible features J(s)ᵀ Σ^{-1/2}(a − h(s)) (whitened, as the loop's).
-
-        The weights give (Φ Φᵀ) ∘ (Z Zᵀ); with adapted centres the features of C add
-        Ψ_C Ψ_Cᵀ with Ψ_C[t, (j, l)] = (z_t · w_j) ∂κ(s_t, c_j)/∂c_jl.
-        """
-        gram = super()._compatible_gram(batch, state_gram)
-        if self.adapt_centres:
-            obs = batch.observations
-            noise = self.policy.standardized_noise(obs, batch.actions)
-            features = np.einsum("tk,jk,tjl->tjl", noise, self.policy.weights, self.policy.centre_gradient(obs))
-            features = features.reshape(obs.shape[0], -1)
-            gram = gram + features @ features.T
-        return gram
+    def _compatible_extra_features(self, batch: EpisodeBatch, noise: np.ndarray) -> np.ndarray | None:
+        """With adapted centres, the centre parameters' compatible features
+        Ψ_C[t, (j, l)] = (z_t · w_j) ∂κ(s_t, c_j)/∂c_jl, whose Gram Ψ_C Ψ_Cᵀ adds to the weights'."""
+        if not self.adapt_centres:
+            return None
+        obs = batch.observations
+        features = np.einsum("tk,jk,tjl->tjl", noise, self.policy.weights, self.policy.centre_gradient(obs))
+        return features.reshape(obs.shape[0], -1)
 
     def fisher_matrix(self, observations: np.ndarray) -> np.ndarray:
         """F = (1/N) Σ_t J(s_t)ᵀ Σ⁻¹ J(s_t), without the ridge (= E[φφᵀ] ⊗ Σ⁻¹ for the weights alone).
@@ -351,6 +347,7 @@ class NaturalActorCritic(ParametricActorCritic):
         critic: str = "ridge",
         critic_ridge: float = 0.1,
         critic_max_centres: int = 200,
+        critic_max_points: int = 4000,
         gradient: str = "vanilla",
         bootstrap_truncated: bool = True,
         natural: bool = True,
@@ -384,6 +381,7 @@ class NaturalActorCritic(ParametricActorCritic):
             critic=critic,
             critic_ridge=critic_ridge,
             critic_max_centres=critic_max_centres,
+            critic_max_points=critic_max_points,
             gradient=gradient,
             bootstrap_truncated=bootstrap_truncated,
             natural=natural,
@@ -426,6 +424,7 @@ class ParametricCentresActorCritic(ParametricActorCritic):
         critic: str = "ridge",
         critic_ridge: float = 0.1,
         critic_max_centres: int = 200,
+        critic_max_points: int = 4000,
         gradient: str = "vanilla",
         bootstrap_truncated: bool = True,
         natural: bool = False,
@@ -459,6 +458,7 @@ class ParametricCentresActorCritic(ParametricActorCritic):
             critic=critic,
             critic_ridge=critic_ridge,
             critic_max_centres=critic_max_centres,
+            critic_max_points=critic_max_points,
             gradient=gradient,
             bootstrap_truncated=bootstrap_truncated,
             natural=natural,
