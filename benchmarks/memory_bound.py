@@ -36,7 +36,7 @@ def main() -> None:
     peak_gib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # ru_maxrss is in KiB on Linux
     print(
         f"{args.env}: {args.episodes} episodes of up to {horizon} steps per batch, {model._n_iterations} iterations, "
-        f"{model.num_timesteps} env steps in {seconds:.0f} s; critic fitted on {model.critic_max_points} points per batch"
+        f"{model.num_timesteps} env steps in {seconds:.0f} s; the critic is fitted on {model.critic_max_points} points"
     )
     verdict = "PASS" if peak_gib < TARGET_GIB else "FAIL"
     print(f"peak resident memory {peak_gib:.2f} GiB (target < {TARGET_GIB:.0f} GiB): {verdict}")

@@ -57,7 +57,8 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
     :param critic: ``"ridge"`` or ``"kmp"`` (kernel matching pursuit) fit of the compatible critic
     :param critic_ridge: ridge of the critic fit, in units of the return variance
     :param critic_max_centres: budget of points of the KMP critic
-    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset drawn without replacement beyond it), so that its Gram matrices stay bounded
+    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset
+        drawn without replacement beyond it), so that its Gram matrices stay bounded
     :param gradient: ``"vanilla"`` (paper eq. 12, coefficients Â(z_t)Σ⁻¹(a_t − h(s_t))) or
         ``"natural"`` (the compatible critic's weights, the natural gradient; Kakade 2001)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated, not terminated

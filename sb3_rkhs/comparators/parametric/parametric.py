@@ -83,7 +83,8 @@ class ParametricActorCritic(GaussianKernelActorCritic):
     :param critic: ``"ridge"`` or ``"kmp"``
     :param critic_ridge: ridge of the critic fit
     :param critic_max_centres: budget of points of the KMP critic
-    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset drawn without replacement beyond it), so that its Gram matrices stay bounded
+    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset
+        drawn without replacement beyond it), so that its Gram matrices stay bounded
     :param gradient: ``"vanilla"`` or ``"natural"`` (the compatible critic's weights)
     :param bootstrap_truncated: bootstrap returns with V where an episode is truncated
     :param natural: take the natural gradient F⁻¹∇ (Nat) instead of the Euclidean one
