@@ -69,6 +69,8 @@ class KernelExpansion:
         self.kernel = kernel
         self.centres = centres
         self.coefs = coefs
+        self._scaled_centres: np.ndarray | None = None
+        self._weights: np.ndarray | None = None
 
     @classmethod
     def zeros(cls, kernel: SeparableKernel, n_features: int) -> "KernelExpansion":
@@ -109,11 +111,16 @@ class KernelExpansion:
         X = self._check_inputs(X)
         if self.n_centres == 0:
             return np.zeros((X.shape[0], self.action_dim))
-        weights = self.coefs @ self.kernel.B
+        if self._scaled_centres is None:  # computed once: an expansion is a value
+            self._scaled_centres = self.kernel.scalar.scaled(self.centres)
+            self._weights = self.coefs @ self.kernel.B
+        scalar, centres, weights = self.kernel.scalar, self._scaled_centres, self._weights
+        if not np.all(np.isfinite(X)):
+            raise ValueError("X must contain only finite values")
         chunks = row_chunks(X.shape[0], self.n_centres)
         if len(chunks) == 1:
-            return self.kernel(X, self.centres) @ weights
-        return np.concatenate([self.kernel(X[chunk], self.centres) @ weights for chunk in chunks])
+            return scalar.scaled_gram(scalar.scaled(X), centres) @ weights
+        return np.concatenate([scalar.scaled_gram(scalar.scaled(X[chunk]), centres) @ weights for chunk in chunks])
 
     __call__ = evaluate
 

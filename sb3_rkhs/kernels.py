@@ -230,6 +230,26 @@ class ScalarKernel:
         """
         return pairwise_kernel(self.name, X, Y, self._bandwidth_arg)
 
+    def scaled(self, X: np.ndarray) -> np.ndarray:
+        """X / b: the inputs in bandwidth units, as :meth:`scaled_gram` takes them.
+
+        :param X: a validated (n, d) float64 array
+        """
+        return X / self.bandwidth_for(X.shape[1])
+
+    def scaled_gram(self, X_scaled: np.ndarray, Y_scaled: np.ndarray) -> np.ndarray:
+        """κ(X, Y) from inputs already divided by the bandwidth (:meth:`scaled`), without validation.
+
+        The same arithmetic as :meth:`__call__` with a Y (``cdist`` on the scaled inputs, then the
+        profile), for the hot paths that evaluate one function at many small batches: an
+        expansion's scaled centres are computed once.
+
+        :param X_scaled: (n_x, d) X / b, finite
+        :param Y_scaled: (n_y, d) Y / b, finite
+        """
+        metric, profile = KERNELS[self.name]
+        return profile(cdist(X_scaled, Y_scaled, metric))
+
     def equivalent(self, other: object) -> bool:
         """Whether ``other`` is a ScalarKernel computing the same function.
 

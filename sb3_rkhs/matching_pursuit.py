@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solve_triangular
 
+from sb3_rkhs.common.linalg import solve_psd
 from sb3_rkhs.common.validation import check_int, check_matrix, check_real
 from sb3_rkhs.expansion import KernelExpansion, unique_rows
 from sb3_rkhs.kernels import SeparableKernel
@@ -281,3 +282,55 @@ def fit_expansion(
     )
     result = matching_pursuit(kernel(X, candidates), Y, max_centres, tol=tol, ridge=ridge)
     return KernelExpansion(kernel, candidates[result.indices], result.coefs @ kernel.B_pinv)
+
+
+def backward_elimination(
+    G: np.ndarray, Y: np.ndarray, budget: int, ridge: float = 1e-5, rounds: int = 4
+) -> MatchingPursuitResult:
+    """Sparse ridge least squares by backward elimination: the reverse greedy of matching pursuit.
+
+    Starting from every candidate column, the columns whose removal raises the ridge least-squares
+    residual least are dropped, in ``rounds`` rounds, until ``budget`` remain; their coefficients
+    are then refitted. The cost of removing column j is β_j² / (A⁻¹)_jj (the exact increase of
+    the penalised residual), read off one inverse of A = GᵀG + λI that each round downdates to
+    the remaining columns (the inverse of a principal submatrix from the inverse of the whole).
+    Matching pursuit adds the best atom one at a time; starting from an expansion that is already
+    a good fit (a policy after a small step), dropping its least useful centres is cheaper and
+    keeps more of the function.
+
+    :param G: (N, M) kernel values between N fitting points and M candidate centres
+    :param Y: (N, m) targets
+    :param budget: the columns kept (≥ 1)
+    :param ridge: ridge per fitting point (λ = ridge · N)
+    :param rounds: rounds of removal (more: closer to one-at-a-time removal, and slower)
+    :return: the kept columns (sorted) and their coefficients; ``residual_norms`` holds the
+        residual of the final fit, ``stopped`` is ``"budget"``
+    """
+    G = check_matrix(G, "G", "(N, M)")
+    Y = check_matrix(Y, "Y", "(N, m)")
+    if G.shape[0] != Y.shape[0]:
+        raise ValueError(f"G has {G.shape[0]} rows (points) but Y has {Y.shape[0]}; they must match")
+    budget = check_int("budget", budget, 1)
+    rounds = check_int("rounds", rounds, 1)
+    lam = check_real("ridge", ridge, 0.0, expected=NONNEGATIVE) * G.shape[0]
+    keep = np.arange(G.shape[1])
+    gram, cross = G.T @ G, G.T @ Y
+    n_remove = keep.size - budget
+    if n_remove > 0:
+        inverse = np.linalg.inv(gram + lam * np.eye(keep.size))
+        per_round = -(-n_remove // rounds)
+        removed = 0
+        while removed < n_remove:
+            beta = inverse @ cross[keep]
+            cost = np.sum(beta**2, axis=1) / np.diag(inverse)
+            drop = np.argsort(cost, kind="stable")[: min(per_round, n_remove - removed)]
+            rest = np.setdiff1d(np.arange(keep.size), drop)
+            # inverse of A's principal submatrix on `rest`: B_rr − B_rd B_dd⁻¹ B_dr
+            b_rd = inverse[np.ix_(rest, drop)]
+            inverse = inverse[np.ix_(rest, rest)] - b_rd @ np.linalg.solve(inverse[np.ix_(drop, drop)], b_rd.T)
+            keep = keep[rest]
+            removed += drop.size
+    coefs = solve_psd(gram[np.ix_(keep, keep)] + lam * np.eye(keep.size), cross[keep])
+    residual = Y - G[:, keep] @ coefs
+    norms = np.array([float(np.sum(Y * Y)), float(np.sum(residual * residual))])
+    return MatchingPursuitResult(indices=keep, coefs=coefs, residual_norms=norms, stopped="budget", jitter=lam)

@@ -17,13 +17,19 @@ from sb3_rkhs import (
     ParametricCentresActorCritic,
     RKHSActorCritic,
 )
+from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 TOY = "rkhs/Toy-v0"
 H_TOY = 20
 
-#: (id, algorithm class, policy name, small-run keyword arguments)
+#: the paper's Algorithm 1 settings of RKHSActorCritic (its defaults are the trust-region learner's)
+PAPER = {key: value for key, value in PAPER_SETTINGS.items() if key != "n_episodes"}
+
+#: (id, algorithm class, policy name, small-run keyword arguments); batches are 4 Toy episodes
+#: (80 steps) in both batch modes
 ALGORITHM_SPECS: list[tuple[str, type, str, dict[str, Any]]] = [
-    ("rkhs_ac", RKHSActorCritic, "RKHSPolicy", {}),
+    ("rkhs_ac", RKHSActorCritic, "RKHSPolicy", {"n_steps": 4 * H_TOY}),
+    ("rkhs_ac_paper", RKHSActorCritic, "RKHSPolicy", PAPER),
     ("para", ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 10}}),
     ("nat", NaturalActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 10}}),
     ("parac", ParametricCentresActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 10}}),
@@ -33,14 +39,23 @@ ALGORITHM_SPECS: list[tuple[str, type, str, dict[str, Any]]] = [
 
 @pytest.fixture(params=ALGORITHM_SPECS, ids=[spec[0] for spec in ALGORITHM_SPECS])
 def algo(request) -> Callable[..., Any]:
-    """A factory ``algo(env=TOY, **kwargs)`` for the controller under test (seed 0, 4 episodes per
-    iteration); a ``policy_kwargs`` argument is merged into the spec's."""
+    """A factory ``algo(env=TOY, **kwargs)`` for the controller under test (seed 0, batches of 4
+    episodes or of 80 steps); a ``policy_kwargs`` argument is merged into the spec's, and a test's
+    ``n_episodes`` (``n_steps``) replaces the spec's batch mode."""
     _, cls, policy, defaults = request.param
 
     def make(env=TOY, **kwargs):
-        options = {"seed": 0, "n_episodes": 4, **defaults, **kwargs}
+        steps = defaults.get("n_steps")
+        batch = {"n_steps": steps} if steps is not None else {"n_episodes": 4}
+        if "n_episodes" in kwargs:
+            batch = {"n_steps": None}
+        elif "n_steps" in kwargs:
+            batch = {"n_episodes": None}
+        options = {"seed": 0, **defaults, **batch, **kwargs}
         options["policy_kwargs"] = {**defaults.get("policy_kwargs", {}), **kwargs.get("policy_kwargs", {})}
         return cls(policy, env, **options)
 
     make.cls = cls
+    make.spec = request.param[0]
+    make.episodes = defaults.get("n_steps") is None
     return make

@@ -220,7 +220,11 @@ class Recorder(BaseCallback):
 
 
 def test_resume_equals_uninterrupted(algo, tmp_path):
-    """Guarantee (n_envs = 1, DummyVecEnv): N steps, save, load, N more == 2N steps in one go."""
+    """Guarantee (n_envs = 1, DummyVecEnv, batches of whole episodes): N steps, save, load, N more ==
+    2N steps in one go. Batches of n_steps continue the env's running episode, whose state a saved
+    model does not hold (as with SB3's PPO), so the guarantee is for episode batches only."""
+    if not algo.episodes:
+        pytest.skip("batches of n_steps continue the env's running episode, which a saved model does not hold")
     n = 3 * 4 * H_TOY
     whole = algo(gym.make(TOY), seed=5)
     rec_whole = Recorder()
@@ -268,13 +272,12 @@ class ZeroReward(gym.Wrapper):
 def test_all_zero_advantages_give_no_step_and_no_nan(algo):
     """Zero rewards make every return and advantage zero: the gradient is zero, the policy does not move."""
     model = algo(ZeroReward(gym.make(TOY)))
-    before = {k: v.clone() for k, v in model.policy.state_dict().items()}
+    states = np.linspace(-4, 4, 17, dtype=np.float32)[:, None]
+    before, _ = model.predict(states, deterministic=True)
     model.learn(2 * 4 * H_TOY)
-    after = model.policy.state_dict()
-    for key in after:
-        assert np.all(np.isfinite(after[key].numpy()))
-        if key != "log_sigma":
-            np.testing.assert_array_equal(after[key].numpy(), before[key].numpy())
+    for value in model.policy.state_dict().values():
+        assert np.all(np.isfinite(value.numpy()))
+    np.testing.assert_array_equal(model.predict(states, deterministic=True)[0], before)
 
 
 # ------------------------------------------------------------------------------ numerical robustness (hypothesis)

@@ -1,4 +1,4 @@
-"""RKHSActorCritic specifics: step-size and σ modes, and a learning smoke test."""
+"""RKHSActorCritic specifics: the paper's step-size and σ modes, and a learning smoke test of the defaults."""
 
 import gymnasium as gym
 import numpy as np
@@ -7,12 +7,13 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 
 from sb3_rkhs import RKHSActorCritic
+from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 
 def make_model(env=TOY, **kwargs) -> RKHSActorCritic:
-    kwargs.setdefault("seed", 0)
-    kwargs.setdefault("n_episodes", 4)
-    return RKHSActorCritic("RKHSPolicy", env, **kwargs)
+    """RKHSActorCritic with the paper's settings (4 episodes per batch), the step rules these tests vary."""
+    options = {**PAPER_SETTINGS, "seed": 0, "n_episodes": 4, **kwargs}
+    return RKHSActorCritic("RKHSPolicy", env, **options)
 
 
 def test_learns_toy_quickly():

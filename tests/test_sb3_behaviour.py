@@ -118,7 +118,9 @@ def test_logger_outputs_and_tensorboard_tags(algo, tmp_path):
     acc = EventAccumulator(events[0])
     acc.Reload()
     tags = set(acc.Tags()["scalars"])
-    expected = {"rollout/ep_rew_mean", "train/n_centres", "train/step_size", "train/critic_r2", "time/fps"}
+    expected = {"rollout/ep_rew_mean", "train/n_centres", "train/critic_r2", "time/fps"}
+    # the line searches log their step; the trust region its number of steps and their KL
+    expected |= {"train/step_size"} if model.step_size != "trust_region" else {"train/n_epochs", "train/approx_kl"}
     # each representation logs the norms of its own geometry and its own exploration scale
     own = {
         RKHSActorCritic: {"train/sigma", "train/grad_rkhs_norm", "train/h_rkhs_norm"},

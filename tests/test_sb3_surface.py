@@ -79,10 +79,11 @@ def test_a_saved_zip_whose_policy_arrays_do_not_fit_says_so(algo, tmp_path):
 
 
 def test_printing_the_policy_shows_its_kernel_centres_and_exploration():
-    model = RKHSActorCritic("RKHSPolicy", TOY, seed=0, n_episodes=4)
+    model = RKHSActorCritic("RKHSPolicy", TOY, seed=0, n_episodes=4, policy_kwargs={"bandwidth": "range"})
     model.learn(2 * 4 * H_TOY)
     text = repr(model.policy)
     assert text.startswith("RKHSPolicy(kernel='rbf', bandwidth=[0.8], n_centres=") and "sigma=[" in text
+    assert "(resolved from the first batch)" in repr(RKHSActorCritic("RKHSPolicy", TOY).policy)  # the "std" default
     assert "object at 0x" not in str(model.policy)
     para = repr(ParametricActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 5}).policy)
     assert "n_centres=5" in para and "centres='grid'" in para
@@ -93,14 +94,17 @@ def test_printing_the_policy_shows_its_kernel_centres_and_exploration():
 def test_vec_normalize_observations_resolve_the_range_bandwidth_on_the_normalised_batch():
     env = VecNormalize(make_vec_env(TOY, n_envs=1, seed=0), norm_reward=False)
     with pytest.warns(UserWarning, match="normalises observations"):
-        model = RKHSActorCritic("RKHSPolicy", env, seed=0, n_episodes=4)
+        model = RKHSActorCritic("RKHSPolicy", env, seed=0, n_episodes=4, policy_kwargs={"bandwidth": "range"})
     assert model.policy.bandwidth is None  # not a tenth of the raw range [-4, 4]
     model.learn(4 * H_TOY)
     assert model.policy.bandwidth is not None and not np.allclose(model.policy.bandwidth, 0.8)
     # without VecNormalize the raw bounds are the policy's, and nothing is said
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        np.testing.assert_array_equal(RKHSActorCritic("RKHSPolicy", TOY).policy.bandwidth, [0.8])
+        policy_kwargs = {"bandwidth": "range"}
+        np.testing.assert_array_equal(
+            RKHSActorCritic("RKHSPolicy", TOY, policy_kwargs=policy_kwargs).policy.bandwidth, [0.8]
+        )
 
 
 def test_a_gpu_device_is_refused_with_a_warning():

@@ -358,7 +358,7 @@ def test_plot_13d_slice_through_the_reference_state():
     """A quadcopter-shaped RKHSPolicy: the slice spans the dims the centres spread along and follows the reference."""
     observation_space = spaces.Box(-np.ones(13, np.float32), np.ones(13, np.float32))
     action_space = spaces.Box(-3 * np.ones(3, np.float32), 3 * np.ones(3, np.float32))
-    policy = RKHSPolicy(observation_space, action_space)
+    policy = RKHSPolicy(observation_space, action_space, bandwidth="range", linear=False)
     rng = np.random.default_rng(0)
     centres = rng.uniform(-0.1, 0.1, (8, 13))
     centres[:, [4, 9]] = rng.uniform(-1, 1, (8, 2))  # the centres spread along dims 4 and 9

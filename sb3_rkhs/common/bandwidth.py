@@ -1,9 +1,11 @@
 """Kernel bandwidth options shared by every kernel policy (RKHS, parametric and exponential-family).
 
 A policy's ``bandwidth`` is a positive float, a per-dimension array, ``"range"`` (a tenth of each
-bounded dimension's range; unbounded dimensions take the median heuristic on the first batch) or
-``"auto"`` (the per-dimension median heuristic on the first batch). ``bandwidth_scale`` multiplies
-the ``"range"`` and ``"auto"`` bandwidths. Every controller resolves its state kernel through
+bounded dimension's range; unbounded dimensions take the median heuristic on the first batch),
+``"auto"`` (the per-dimension median heuristic on the first batch) or ``"std"`` (0.5·√d times each
+dimension's standard deviation, over the first batch; RKHSPolicy keeps it up to date with the
+states seen since). ``bandwidth_scale`` multiplies the ``"range"``, ``"auto"`` and ``"std"``
+bandwidths. Every controller resolves its state kernel through
 :func:`resolve_bandwidth`, so the same options give the same kernel in each (the paper's fairness
 condition "the same kernels").
 """
@@ -21,7 +23,23 @@ NOT_RESOLVED = "the kernel bandwidth is resolved from the first batch of states;
 
 #: a tenth of each dimension's range is the "range" bandwidth before ``bandwidth_scale``
 RANGE_FRACTION = 0.1
-BANDWIDTH_MODES = ("range", "auto")
+
+#: the "std" bandwidth is this multiple of √d times each dimension's standard deviation (before
+#: ``bandwidth_scale``): on standardised states two typical points are √(2d) apart, so a typical
+#: pair has κ ≈ e⁻⁴ and a centre reaches the states within about one standard deviation of it
+STD_FRACTION = 0.5
+
+BANDWIDTH_MODES = ("range", "auto", "std")
+
+
+def std_bandwidth(std: np.ndarray) -> np.ndarray:
+    """The "std" bandwidth of states with per-dimension standard deviations ``std``: STD_FRACTION·√d·std,
+    with a constant dimension (std 0) taking 1.
+
+    :param std: (d,) standard deviations
+    """
+    std = np.asarray(std, dtype=np.float64)
+    return STD_FRACTION * np.sqrt(std.shape[0]) * np.where(std > 0, std, 1.0)
 
 
 def check_bandwidth_options(kernel: str, bandwidth: float | np.ndarray | str, bandwidth_scale: float) -> None:
@@ -36,7 +54,7 @@ def check_bandwidth_options(kernel: str, bandwidth: float | np.ndarray | str, ba
     if not (np.isfinite(bandwidth_scale) and bandwidth_scale > 0):
         raise ValueError(f"bandwidth_scale must be positive and finite, got {bandwidth_scale}")
     if isinstance(bandwidth, str) and bandwidth not in BANDWIDTH_MODES:
-        raise ValueError(f"bandwidth must be a positive float, an array, 'range' or 'auto', got {bandwidth!r}")
+        raise ValueError(f"bandwidth must be a positive float, an array, 'range', 'auto' or 'std', got {bandwidth!r}")
 
 
 def resolve_bandwidth(
@@ -48,8 +66,8 @@ def resolve_bandwidth(
 ) -> np.ndarray | None:
     """The (d,) bandwidth that ``spec`` gives on a box, or None while it needs a first batch.
 
-    :param spec: a positive float, an array of shape (d,), ``"range"`` or ``"auto"``
-    :param scale: multiplies the ``"range"`` and ``"auto"`` bandwidths
+    :param spec: a positive float, an array of shape (d,), ``"range"``, ``"auto"`` or ``"std"``
+    :param scale: multiplies the ``"range"``, ``"auto"`` and ``"std"`` bandwidths
     :param low: (d,) lower bounds of the box (may be infinite)
     :param high: (d,) upper bounds of the box (may be infinite)
     :param observations: (N, d) first batch of points for the median heuristic, or None
@@ -62,6 +80,8 @@ def resolve_bandwidth(
             bandwidth = RANGE_FRACTION * (high - low)
         elif observations is None:
             return None
+        elif spec == "std":
+            bandwidth = std_bandwidth(np.std(observations, axis=0))
         else:
             bandwidth = median_bandwidth(observations)
             if spec == "range":

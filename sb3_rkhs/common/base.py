@@ -41,17 +41,31 @@ from stable_baselines3.common.utils import FloatSchedule, safe_mean
 from threadpoolctl import threadpool_limits
 
 from sb3_rkhs.common.constants import SEED_BOUND
-from sb3_rkhs.common.critic import BASELINES, CRITIC_METHODS, CompatibleFactors, CriticFit, fit_critic
+from sb3_rkhs.common.critic import (
+    BASELINES,
+    CRITIC_METHODS,
+    CompatibleFactors,
+    CriticFit,
+    KernelValueFunction,
+    fit_critic,
+    fit_value_function,
+)
 from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
 from sb3_rkhs.common.policies import BaseKernelPolicy, PolicyStateError, check_box_spaces
-from sb3_rkhs.common.rollout import EpisodeBatch, discounted_returns
+from sb3_rkhs.common.rollout import EpisodeBatch, discounted_returns, gae_advantages
 from sb3_rkhs.common.schedules import SIGMA_MODES, as_schedule
 from sb3_rkhs.common.validation import check_choice, check_int, check_memory, check_positive, check_real
 from sb3_rkhs.kernels import row_chunks
 
 SelfBaseKernelActorCritic = TypeVar("SelfBaseKernelActorCritic", bound="BaseKernelActorCritic")
 
-STEP_SIZE_MODES = ("importance", "line_search")
+STEP_SIZE_MODES = ("trust_region", "importance", "line_search")
+ADVANTAGES = ("gae", "returns")
+
+#: ``n_steps="auto"``: batches of min(AUTO_BATCH_MAX, max(AUTO_BATCH_MIN, budget // AUTO_UPDATES)) env steps
+AUTO_BATCH_MAX = 1024
+AUTO_BATCH_MIN = 256
+AUTO_UPDATES = 40
 
 #: square float64 matrices the critic fit holds at once: κ_S, the compatible Gram, their sum and its factor
 CRITIC_GRAMS = 4
@@ -60,19 +74,18 @@ GRADIENTS = ("vanilla", "natural")
 #: arguments of other SB3 algorithms that have no place here, with what plays their part; a
 #: constructor given one of them raises a TypeError that says so
 FOREIGN_ARGUMENTS: dict[str, str] = {
-    "learning_rate": "the step size is step_size (a float, a schedule, 'importance' or 'line_search')",
-    "batch_size": "a batch is n_episodes whole episodes",
-    "n_steps": "a batch is n_episodes whole episodes",
-    "n_epochs": "each batch gives one step along the functional gradient",
+    "learning_rate": "the step size is step_size ('trust_region' with step_kl, a float, a schedule, 'importance', ...)",
+    "batch_size": "a batch is n_steps env steps per env (or n_episodes whole episodes); each update uses all of it",
     "ent_coef": "exploration is σ: sigma_init in policy_kwargs, and the sigma_* options",
     "use_sde": "exploration is σ: sigma_init in policy_kwargs, and the sigma_* options",
     "action_noise": "exploration is σ: sigma_init in policy_kwargs, and the sigma_* options",
-    "gae_lambda": "the critic regresses discounted returns-to-go (gamma, bootstrap_truncated)",
+    "vf_coef": "the value function is fitted on its own (value_centres, value_ridge)",
+    "max_grad_norm": "each natural step's size is set by its KL (step_kl), not by a gradient norm",
     "net_arch": "the policy is a kernel expansion: its options (kernel, bandwidth, ...) go in policy_kwargs",
     "buffer_size": "the algorithm is on-policy: there is no replay buffer",
     "learning_starts": "the algorithm is on-policy: there is no replay buffer",
-    "train_freq": "the algorithm is on-policy: one update per batch of n_episodes episodes",
-    "gradient_steps": "the algorithm is on-policy: one update per batch of n_episodes episodes",
+    "train_freq": "the algorithm is on-policy: one update per batch",
+    "gradient_steps": "the algorithm is on-policy: up to n_epochs natural steps per batch",
 }
 
 
@@ -107,19 +120,45 @@ class BaseKernelActorCritic(BaseAlgorithm):
     :param policy: the policy class or its registered name
     :param env: the environment (a Gymnasium env, a VecEnv or a registered id)
     :param gamma: discount factor γ in (0, 1]
-    :param n_episodes: whole episodes collected per iteration (rounded up to a multiple of the number of envs)
-    :param step_size: ``"importance"`` (per-decision self-normalised importance sampling of the
-        line-search grid on the current batch, no extra env steps), ``"line_search"`` (each
-        candidate is scored on fresh episodes; those env steps count in ``num_timesteps``), or a
-        fixed step: a float, an SB3 schedule or a ``"lin_X"`` string
+    :param n_steps: env steps per env per iteration, as PPO collects them: episodes cross batch
+        boundaries, and a cut episode is bootstrapped with V; ``"auto"``: batches of
+        min(1024, max(256, budget // 40)) steps over all envs, for a learn() call of ``budget``
+        steps, unless ``n_episodes`` is given (None: batches of whole episodes)
+    :param n_episodes: whole episodes collected per iteration, rounded up to a multiple of the number
+        of envs (the paper's batches; None when ``n_steps`` is given)
+    :param advantage: ``"gae"`` (GAE(λ) from a kernel value function fitted on its own, see
+        ``value_centres``) or ``"returns"`` (the paper's: discounted returns-to-go, regressed jointly
+        by the kernel baseline and the compatible critic)
+    :param gae_lambda: λ of GAE
+    :param normalize_advantage: scale the advantages to zero mean and unit variance over the batch
+        before the trust-region steps
+    :param value_centres: the GAE value function is kernel ridge regression on this many of the
+        batch's states (subset of regressors) plus a linear part
+    :param value_ridge: its ridge, relative to the standardised targets
+    :param step_size: ``"trust_region"`` (up to ``n_epochs`` natural steps on the batch, each of KL
+        ``step_kl``, on the clipped importance-weighted objective, stopped once the KL from the
+        batch's policy exceeds ``target_kl``), ``"importance"`` (per-decision self-normalised
+        importance sampling of the line-search grid on the current batch, no extra env steps),
+        ``"line_search"`` (each candidate is scored on fresh episodes; those env steps count in
+        ``num_timesteps``), or a fixed step: a float, an SB3 schedule or a ``"lin_X"`` string
+    :param n_epochs: the most natural steps per batch with ``step_size="trust_region"``
+    :param step_kl: the KL of each natural step (the mean over the batch's states of the KL between
+        the policies before and after it)
+    :param target_kl: the trust region: the steps stop before the KL from the batch's policy exceeds it
+    :param clip_range: the steps' objective ignores the samples whose importance weight left
+        [1 − clip_range, 1 + clip_range] in the direction of their advantage (PPO's clipping); a
+        float, or a schedule of the remaining progress as PPO takes it
+    :param grad_ridge: ridge of the natural-gradient regression, relative to its features' scale
     :param n_step_candidates: size of the line-search grid η_k = 0.01 (1.1^k − 1) + 1e-7
     :param line_search_episodes: episodes per candidate with ``step_size="line_search"``
     :param line_search_deterministic: score rollout candidates with their mean action (True) or by sampling
     :param min_ess_fraction: the importance line search considers candidates only until the
         effective sample size of the episode weights falls below this fraction of the episodes
-    :param sigma_mode: how the exploration scale (σ, or RKHS1's temperature) changes after each
-        update: ``"decay"`` (σ ← max(σ_min, σ·decay)), ``"schedule"`` (σ follows ``sigma_schedule``)
-        or ``"gradient"`` (a likelihood-ratio step on log σ)
+    :param sigma_mode: how the exploration scale (σ, or RKHS1's temperature) changes:
+        ``"natural"`` (a natural-gradient step on log σ of the same objective as the mean's, inside
+        each trust-region step; after the update with the other step rules), ``"decay"``
+        (σ ← max(σ_min, σ·decay) after each update), ``"schedule"`` (σ follows ``sigma_schedule``)
+        or ``"gradient"`` (a likelihood-ratio step on log σ after each update)
     :param sigma_schedule: with ``sigma_mode="schedule"``, σ as a fraction of each action
         half-range after each update: a float, an SB3 schedule of the remaining progress, or
         ``"lin_X"``; the first batch is collected with the policy's initial σ (``sigma_init`` in
@@ -183,8 +222,19 @@ class BaseKernelActorCritic(BaseAlgorithm):
         policy: str | type[BaseKernelPolicy],
         env: GymEnv | str | None,
         gamma: float = 0.99,
-        n_episodes: int = 10,
+        n_steps: int | str | None = None,
+        n_episodes: int | None = 10,
+        advantage: str = "returns",
+        gae_lambda: float = 0.95,
+        normalize_advantage: bool = True,
+        value_centres: int = 300,
+        value_ridge: float = 1e-3,
         step_size: str | float | Schedule = "importance",
+        n_epochs: int = 10,
+        step_kl: float = 0.01,
+        target_kl: float = 0.05,
+        clip_range: float | Schedule = 0.2,
+        grad_ridge: float = 1e-3,
         n_step_candidates: int = 50,
         line_search_episodes: int = 1,
         line_search_deterministic: bool = True,
@@ -233,8 +283,19 @@ class BaseKernelActorCritic(BaseAlgorithm):
             supported_action_spaces=(spaces.Box,),
         )
         self.gamma = gamma
+        self.n_steps = n_steps
         self.n_episodes = n_episodes
+        self.advantage = advantage
+        self.gae_lambda = gae_lambda
+        self.normalize_advantage = normalize_advantage
+        self.value_centres = value_centres
+        self.value_ridge = value_ridge
         self.step_size = step_size
+        self.n_epochs = n_epochs
+        self.step_kl = step_kl
+        self.target_kl = target_kl
+        self.clip_range = clip_range
+        self.grad_ridge = grad_ridge
         self.n_step_candidates = n_step_candidates
         self.line_search_episodes = line_search_episodes
         self.line_search_deterministic = line_search_deterministic
@@ -257,8 +318,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
         self._value_centres: np.ndarray | None = None
         self._value_weights: np.ndarray | None = None
         self._value_mean = 0.0
+        self._value_function: KernelValueFunction | None = None
         self._n_iterations = 0
         self._line_search_timesteps = 0
+        self._steps_per_env = 0
         if _init_setup_model:
             self._setup_model()
 
@@ -275,7 +338,29 @@ class BaseKernelActorCritic(BaseAlgorithm):
         check_choice("critic", self.critic, CRITIC_METHODS)
         check_choice("gradient", self.gradient, GRADIENTS)
         check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
-        check_int("n_episodes", self.n_episodes, 1)
+        if self.n_steps == "auto" and self.n_episodes is not None:  # "auto", the default, gives way to n_episodes
+            self.n_steps = None
+        if (self.n_steps is None) == (self.n_episodes is None):
+            raise ValueError(
+                f"give either n_steps (env steps per env per batch) or n_episodes (whole episodes per batch), "
+                f"got n_steps={self.n_steps!r} and n_episodes={self.n_episodes!r}"
+            )
+        if self.n_steps == "auto":
+            pass
+        elif self.n_steps is not None:
+            check_int("n_steps", self.n_steps, 1)
+        else:
+            check_int("n_episodes", self.n_episodes, 1)
+        check_choice("advantage", self.advantage, ADVANTAGES)
+        check_real("gae_lambda", self.gae_lambda, 0.0, 1.0)
+        check_int("value_centres", self.value_centres, 1)
+        check_positive("value_ridge", self.value_ridge)
+        check_int("n_epochs", self.n_epochs, 1)
+        check_positive("step_kl", self.step_kl)
+        check_positive("target_kl", self.target_kl)
+        check_positive("grad_ridge", self.grad_ridge)
+        if self.step_size == "trust_region" and self.gradient != "natural":
+            raise ValueError("step_size='trust_region' takes natural steps: it needs gradient='natural'")
         check_int("n_step_candidates", self.n_step_candidates, 1)
         check_int("line_search_episodes", self.line_search_episodes, 1)
         check_int("critic_max_centres", self.critic_max_centres, 1)
@@ -288,7 +373,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         check_positive("critic_ridge", self.critic_ridge)
         if self.n_threads is not None:
             check_int("n_threads", self.n_threads, 1)
-        for name in ("line_search_deterministic", "bootstrap_truncated"):
+        for name in ("line_search_deterministic", "bootstrap_truncated", "normalize_advantage"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         if (self.sigma_schedule is None) == (self.sigma_mode == "schedule"):
@@ -312,6 +397,9 @@ class BaseKernelActorCritic(BaseAlgorithm):
             self.step_size_schedule = as_schedule(self.step_size, "step_size")
             if not self.step_size_schedule(1.0) >= 0:
                 raise ValueError(f"step_size must be non-negative, got {self.step_size!r}")
+        self.clip_range_schedule = as_schedule(self.clip_range, "clip_range")
+        if not self.clip_range_schedule(1.0) >= 0:  # 0 is accepted: rl_zoo3's enjoy loads models with clip_range 0
+            raise ValueError(f"clip_range must be non-negative, got {self.clip_range!r}")
         self.sigma_schedule_fn: FloatSchedule | None = None
         if self.sigma_schedule is not None:
             self.sigma_schedule_fn = as_schedule(self.sigma_schedule, "sigma_schedule")
@@ -364,7 +452,9 @@ class BaseKernelActorCritic(BaseAlgorithm):
         if self.env is None:
             return
         n_envs = self.env.num_envs
-        if n_episodes_rounded := (-(-self.n_episodes // n_envs) * n_envs) - self.n_episodes:
+        if self.n_episodes is not None and (
+            n_episodes_rounded := (-(-self.n_episodes // n_envs) * n_envs) - self.n_episodes
+        ):
             warnings.warn(
                 f"n_episodes={self.n_episodes} with {n_envs} envs: each env completes the same number of episodes, so "
                 f"an iteration collects {self.n_episodes + n_episodes_rounded} ({n_episodes_rounded} more)",
@@ -518,6 +608,18 @@ class BaseKernelActorCritic(BaseAlgorithm):
     def _log_update(self, direction: Any) -> None:
         """Record the representation's ``train/*`` values (norms of the direction and of the policy, ...)."""
 
+    def _trust_region_update(self, batch: EpisodeBatch, advantages: np.ndarray) -> Any:
+        """Up to ``n_epochs`` natural steps on the batch inside the KL trust region (``step_size="trust_region"``).
+
+        Representations that support it implement it (the Gaussian layer); the others refuse the
+        setting when their hyperparameters are validated.
+
+        :param batch: the iteration's batch
+        :param advantages: (N,) the advantages of its steps
+        :return: the total step taken, as a direction (for the logs)
+        """
+        raise NotImplementedError(f"{type(self).__name__} has no trust-region update")
+
     def _candidate_log_ratios(self, batch: EpisodeBatch, direction: Any, steps: np.ndarray) -> np.ndarray:
         """(K, N) log π_k(a_t|s_t) − log π(a_t|s_t) for the policies moved by each step.
 
@@ -631,16 +733,89 @@ class BaseKernelActorCritic(BaseAlgorithm):
             final_observations=final_obs.reshape(n_envs * quota, -1),
         )
 
-    def collect_rollouts(self, callback: BaseCallback) -> EpisodeBatch | None:
-        """Collect the iteration's episodes with the current stochastic policy.
+    def _collect_steps(self, callback: BaseCallback, n_steps: int) -> EpisodeBatch | None:
+        """Run ``n_steps`` steps on every sub-env, continuing its current episode, as SB3's
+        ``collect_rollouts`` does.
+
+        The batch holds each sub-env's episode segments: one per episode that ended in it, and one
+        for the episode still running at its end (not terminated, so the critic bootstraps it
+        with V at the next observation, where the next batch continues it). Every step updates
+        ``num_timesteps`` and calls the callback.
 
         :param callback: the learn() callback
-        :return: the episodes, or None if the callback asked to stop
+        :param n_steps: steps per sub-env
+        :return: the segments, or None if the callback asked to stop
+        """
+        assert self.env is not None and self._rng is not None and self._last_obs is not None
+        env, rng = self.env, self._rng
+        n_envs = env.num_envs
+        obs_space, action_space = self.observation_space, self.action_space
+        assert isinstance(obs_space, spaces.Box) and isinstance(action_space, spaces.Box)
+        d = obs_space.shape[0]
+        observations = np.zeros((n_steps, n_envs, d))
+        actions = np.zeros((n_steps, n_envs, action_space.shape[0]))
+        rewards = np.zeros((n_steps, n_envs))
+        ends = np.zeros((n_steps, n_envs), dtype=bool)
+        ended_terminal = np.zeros((n_steps, n_envs), dtype=bool)
+        final_obs = np.zeros((n_steps, n_envs, d))
+        last_obs = np.asarray(self._last_obs, dtype=np.float64)
+        for t in range(n_steps):
+            observations[t] = last_obs
+            actions[t] = self.policy.sample(last_obs, rng)
+            new_obs, step_rewards, dones, infos = env.step(np.clip(actions[t], action_space.low, action_space.high))
+            self.num_timesteps += n_envs
+            callback.update_locals(locals())
+            if not callback.on_step():
+                return None
+            if not (np.all(np.isfinite(np.asarray(new_obs))) and np.all(np.isfinite(step_rewards))):
+                raise ValueError(
+                    f"the environment returned a non-finite observation or reward at env step {self.num_timesteps} "
+                    f"(rewards={step_rewards}); training stopped and the policy was left as it was before this batch"
+                )
+            self._update_info_buffer(infos, dones)
+            rewards[t] = step_rewards
+            ends[t] = dones
+            for e in np.flatnonzero(dones):
+                final_obs[t, e] = infos[e]["terminal_observation"]
+                # a time limit is bootstrapped with V unless bootstrap_truncated is False
+                ended_terminal[t, e] = not (infos[e].get("TimeLimit.truncated", False) and self.bootstrap_truncated)
+            last_obs = np.asarray(new_obs, dtype=np.float64)
+            self._last_obs = last_obs
+            self._last_episode_starts = dones
+        # the running episodes end their segments at the batch's end, cut (not terminated)
+        cut = ~ends[-1]
+        ends[-1] = True
+        final_obs[-1, cut] = last_obs[cut]
+        # (T, n_envs) -> env-major, time-minor order; a segment ends at each end flag
+        flat_ends = ends.T.reshape(-1)
+        segment = np.concatenate([[0], np.cumsum(flat_ends)[:-1]])
+        starts = np.flatnonzero(np.concatenate([[True], flat_ends[:-1]]))
+        timesteps = np.arange(flat_ends.size) - np.repeat(starts, np.diff(np.append(starts, flat_ends.size)))
+        return EpisodeBatch(
+            observations=observations.transpose(1, 0, 2).reshape(-1, d),
+            actions=actions.transpose(1, 0, 2).reshape(n_envs * n_steps, -1),
+            rewards=rewards.T.reshape(-1),
+            episode_ids=segment,
+            timesteps=timesteps,
+            terminated=ended_terminal.T.reshape(-1)[flat_ends],
+            final_observations=final_obs.transpose(1, 0, 2).reshape(-1, d)[flat_ends],
+        )
+
+    def collect_rollouts(self, callback: BaseCallback) -> EpisodeBatch | None:
+        """Collect the iteration's batch with the current stochastic policy: ``n_steps`` env steps
+        per env (episodes cross batches), or ``n_episodes`` whole episodes.
+
+        :param callback: the learn() callback
+        :return: the batch, or None if the callback asked to stop
         """
         callback.on_rollout_start()
         rng = self._rng
         assert rng is not None
-        batch = self._collect_episodes(callback, self.n_episodes, lambda obs: self.policy.sample(obs, rng))
+        if self.n_steps is not None:
+            batch = self._collect_steps(callback, self._steps_per_env)
+        else:
+            assert self.n_episodes is not None
+            batch = self._collect_episodes(callback, self.n_episodes, lambda obs: self.policy.sample(obs, rng))
         callback.on_rollout_end()
         return batch
 
@@ -705,12 +880,9 @@ class BaseKernelActorCritic(BaseAlgorithm):
         weights[points] = sub.weights
         return CriticFit(advantages, values, weights, sub.value_mean, sub.r2, sub.n_atoms)
 
-    def estimate_gradient(self, batch: EpisodeBatch) -> GradientEstimate:
-        """Steps 2–5 of Algorithm 1 on a batch: returns, baseline, compatible critic and the direction.
-
-        :param batch: the iteration's episodes
-        """
-        self._prepare_policy(batch)
+    def _returns_critic(self, batch: EpisodeBatch) -> CriticFit:
+        """The paper's critic: discounted returns-to-go regressed jointly by the kernel baseline V and
+        the compatible critic Â (steps 2–3 of Algorithm 1)."""
         obs = batch.observations
         bootstrap = self._values(batch.final_observations) if self.bootstrap_truncated else None
         returns = discounted_returns(batch, self.gamma, bootstrap)
@@ -722,7 +894,62 @@ class BaseKernelActorCritic(BaseAlgorithm):
         else:
             fit = self._fit_critic_on_points(batch, factors, returns, fit_points)
         self._store_value_function(obs, fit)
-        weights = fit.weights if self.gradient == "natural" else fit.advantages / batch.n_steps
+        return fit
+
+    def _gae_critic(self, batch: EpisodeBatch) -> CriticFit:
+        """GAE(λ) advantages from the value function fitted on the previous batch, then V refitted on
+        this batch's λ-returns (:func:`~sb3_rkhs.common.critic.fit_value_function`)."""
+        assert self._rng is not None
+        obs, value = batch.observations, self._value_function
+        values = np.zeros(batch.n_steps) if value is None else value(obs)
+        bootstrap = np.zeros(batch.n_episodes) if value is None else value(batch.final_observations)
+        if self.n_steps is None and not self.bootstrap_truncated:  # whole episodes: their time limit is the end
+            bootstrap = np.zeros(batch.n_episodes)
+        advantages, targets = gae_advantages(batch, values, bootstrap, self.gamma, self.gae_lambda)
+        kernel = self.policy.resolved_state_kernel()
+        self._value_function, r2 = fit_value_function(
+            kernel, obs, targets, self.value_centres, self.value_ridge, self._rng
+        )
+        n_atoms = self._value_function.centres.shape[0]
+        return CriticFit(advantages, values, np.zeros(batch.n_steps), float(np.mean(targets)), r2, n_atoms)
+
+    def _compatible_weights(self, batch: EpisodeBatch, advantages: np.ndarray) -> np.ndarray:
+        """The compatible critic's dual weights β on given advantages (the natural gradient's
+        coefficients), fitted on at most ``critic_max_points`` steps (zero elsewhere)."""
+        factors = self._compatible_factors(batch)
+        points = self._critic_points(batch.n_steps)
+        obs = batch.observations if points is None else batch.observations[points]
+        state_gram = self._state_gram(obs)
+        targets = advantages if points is None else advantages[points]
+        fit = fit_critic(
+            state_gram, factors.gram(points, points, state_gram), targets, baseline="none", method=self.critic,
+            ridge=self.critic_ridge, max_atoms=self.critic_max_centres, rng=self._rng,
+        )  # fmt: skip
+        if points is None:
+            return fit.weights
+        weights = np.zeros(batch.n_steps)
+        weights[points] = fit.weights
+        return weights
+
+    def estimate_gradient(self, batch: EpisodeBatch) -> GradientEstimate:
+        """Steps 2–5 of Algorithm 1 on a batch: the advantages and the policy-gradient direction.
+
+        The advantages are GAE(λ) from the value function (``advantage="gae"``) or the paper's
+        joint critic on the returns-to-go (``"returns"``). With ``step_size="trust_region"`` the
+        direction is left to :meth:`train`, which takes several natural steps on the batch.
+
+        :param batch: the iteration's batch
+        """
+        self._prepare_policy(batch)
+        fit = self._gae_critic(batch) if self.advantage == "gae" else self._returns_critic(batch)
+        if self.step_size == "trust_region":
+            return GradientEstimate(fit, None, 1.0)
+        if self.gradient != "natural":
+            weights = fit.advantages / batch.n_steps
+        elif self.advantage == "returns":
+            weights = fit.weights
+        else:
+            weights = self._compatible_weights(batch, fit.advantages)
         direction = self._gradient_direction(batch, weights)
         return GradientEstimate(fit, direction, self._step_scale(direction, batch))
 
@@ -737,6 +964,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
         :param callback: the learn() callback (the rollout line search steps the env)
         :return: the step, or None if the callback stopped training during the line search
         """
+        if self.step_size == "trust_region":
+            return 1.0  # the trust region sets its steps in train()
         if not estimate.usable:
             return 0.0
         if self.step_size_schedule is not None:
@@ -775,20 +1004,25 @@ class BaseKernelActorCritic(BaseAlgorithm):
         :param estimate: the batch's gradient estimate
         :param step: the step chosen by :meth:`select_step`
         """
-        if estimate.usable:
-            self._apply_step(estimate.direction, step, batch)
-        self._update_exploration(batch, estimate.fit)
+        if self.step_size == "trust_region":
+            direction = self._trust_region_update(batch, estimate.fit.advantages)
+        else:
+            direction = estimate.direction
+            if estimate.usable:
+                self._apply_step(direction, step, batch)
+            self.logger.record("train/step_size", step * estimate.scale if estimate.usable else 0.0)
+        if not (self.sigma_mode == "natural" and self.step_size == "trust_region"):  # there σ steps inside
+            self._update_exploration(batch, estimate.fit)
         self._n_iterations += 1
 
         fit = estimate.fit
         self.logger.record("train/n_centres", self.policy.n_centres)
-        self.logger.record("train/step_size", step * estimate.scale if estimate.usable else 0.0)
         self.logger.record("train/critic_r2", fit.r2)
         self.logger.record("train/critic_atoms", fit.n_atoms)
         self.logger.record("train/batch_return", float(np.mean(batch.episode_returns(1.0))))
         self.logger.record("train/line_search_timesteps", self._line_search_timesteps)
         self.logger.record("train/n_updates", self._n_iterations, exclude="tensorboard")
-        self._log_update(estimate.direction)
+        self._log_update(direction)
 
     # ================================================================= learn
     def learn(
@@ -828,6 +1062,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
         total_timesteps, callback = self._setup_learn(
             total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar
         )
+        self._steps_per_env = self._batch_steps_per_env(total_timesteps - self.num_timesteps)
         callback.on_training_start(locals(), globals())
         while self.num_timesteps < total_timesteps:
             batch = self.collect_rollouts(callback)
@@ -845,6 +1080,23 @@ class BaseKernelActorCritic(BaseAlgorithm):
                 break
         callback.on_training_end()
         return self
+
+    def _batch_steps_per_env(self, budget: int) -> int:
+        """Env steps per env of each batch of a learn() call with ``budget`` steps (``n_steps`` mode).
+
+        ``n_steps="auto"`` gives batches of min(1024, max(256, budget // 40)) steps over all envs,
+        so that a short run still makes about 40 updates: 1024-step batches suit budgets from
+        about 41k steps on (on a 10k-step run they would allow only 10 updates).
+
+        :param budget: env steps this learn() call trains for
+        """
+        if self.n_steps is None or self.env is None:
+            return 0
+        n_envs = self.env.num_envs
+        if self.n_steps == "auto":
+            total = min(AUTO_BATCH_MAX, max(AUTO_BATCH_MIN, budget // AUTO_UPDATES))
+            return max(1, -(-total // n_envs))
+        return int(self.n_steps)
 
     def dump_logs(self, iteration: int = 0) -> None:
         """Write the log, as SB3's on-policy algorithms do.

@@ -1,4 +1,5 @@
-"""The compatible critic (paper §2.3) with an optional kernel state-value baseline.
+"""The critics: the compatible critic (paper §2.3) with an optional kernel state-value baseline, and
+a kernel value function fitted on its own (for GAE advantages).
 
 The advantage is modelled in the RKHS of the compatible kernel
 K_h((s,a),(s',a')) = (Σ⁻¹(a−h(s)))ᵀ K(s,s') Σ⁻¹(a'−h(s')), whose Gram matrix on a batch is
@@ -20,14 +21,15 @@ import numpy as np
 from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
 from sb3_rkhs.common.constants import SCALE_EPS
+from sb3_rkhs.common.linalg import JITTER_RETRIES, solve_psd
+from sb3_rkhs.kernels import ScalarKernel, row_chunks
 from sb3_rkhs.matching_pursuit import matching_pursuit
 
 logger = logging.getLogger(__name__)
 
 BASELINES = ("kernel", "constant", "none")
 
-#: Cholesky attempts of the critic's ridge solve, the jitter ×10 after each failure
-JITTER_RETRIES = 8
+
 CRITIC_METHODS = ("ridge", "kmp")
 
 
@@ -151,3 +153,102 @@ def fit_critic(
         r2=r2,
         n_atoms=n_atoms,
     )
+
+
+def standardised_features(observations: np.ndarray, mean: np.ndarray, std: np.ndarray, clip: float) -> np.ndarray:
+    """[clip((S − mean) / std, ±clip); 1]: the (N, d + 1) features of a linear function of the standardised states.
+
+    :param observations: (N, d) states
+    :param mean: (d,) the states' mean
+    :param std: (d,) their standard deviation (positive)
+    :param clip: the clip, in standard deviations
+    """
+    z = np.clip((observations - mean) / std, -clip, clip)
+    return np.hstack([z, np.ones((observations.shape[0], 1))])
+
+
+@dataclass
+class KernelValueFunction:
+    """V(s) = mean + scale · (κ(s, C) w + f(s)ᵀ u), with f the standardised states' linear features.
+
+    A value function on its own: the kernel, the centres and the standardisation are its own
+    copies, so it stays the same function when the policy's kernel changes.
+
+    :param kernel: the state kernel κ (the policy's, when fitted)
+    :param centres: (M, d) centres C
+    :param weights: (M,) their weights w
+    :param linear_weights: (d + 1,) the linear part's weights u
+    :param feature_mean: (d,) mean of the standardisation
+    :param feature_std: (d,) standard deviation of the standardisation
+    :param mean: the targets' mean
+    :param scale: the targets' standard deviation
+    :param clip: the standardised states' clip
+    """
+
+    kernel: ScalarKernel
+    centres: np.ndarray
+    weights: np.ndarray
+    linear_weights: np.ndarray
+    feature_mean: np.ndarray
+    feature_std: np.ndarray
+    mean: float
+    scale: float
+    clip: float = 5.0
+
+    def _features(self, observations: np.ndarray) -> np.ndarray:
+        return standardised_features(observations, self.feature_mean, self.feature_std, self.clip)
+
+    def __call__(self, observations: np.ndarray) -> np.ndarray:
+        """V at an (N, d) batch of states, as (N,); the kernel block is formed in row chunks."""
+        values = self._features(observations) @ self.linear_weights
+        for chunk in row_chunks(observations.shape[0], self.centres.shape[0]):
+            values[chunk] += self.kernel(observations[chunk], self.centres) @ self.weights
+        return self.mean + self.scale * values
+
+
+def fit_value_function(
+    kernel: ScalarKernel,
+    observations: np.ndarray,
+    targets: np.ndarray,
+    n_centres: int,
+    ridge: float,
+    rng: np.random.Generator,
+    clip: float = 5.0,
+) -> tuple[KernelValueFunction, float]:
+    """Fit V to targets by kernel ridge regression in the subset-of-regressors form (Nyström).
+
+    The centres are ``n_centres`` of the states drawn without replacement, and the regression is
+    on the features [κ(s, C), f(s)] with the RKHS penalty ridge · (wᵀ κ(C, C) w + ‖u‖²):
+    (Φᵀ Φ / N + ridge · R) θ = Φᵀ y / N on the standardised targets y. Its cost is O(N M²) and its
+    memory O(N M), however large the batch.
+
+    :param kernel: the state kernel κ
+    :param observations: (N, d) states
+    :param targets: (N,) regression targets (λ-returns)
+    :param n_centres: the most centres M
+    :param ridge: the ridge, relative to the standardised targets' unit variance
+    :param rng: generator of the centres' draw
+    :param clip: the standardised states' clip of the linear features
+    :return: the value function, and the R² of its fit on the standardised targets
+    """
+    targets = np.asarray(targets, dtype=float)
+    n = observations.shape[0]
+    mean, std = float(targets.mean()), float(targets.std())
+    scale = std if std > SCALE_EPS else 1.0
+    y = (targets - mean) / scale
+    centres = observations[np.sort(rng.choice(n, size=min(n, n_centres), replace=False))]
+    feature_mean = observations.mean(axis=0)
+    feature_std = observations.std(axis=0)
+    feature_std = np.where(feature_std > SCALE_EPS, feature_std, 1.0)
+    phi = np.hstack(
+        [kernel(observations, centres), standardised_features(observations, feature_mean, feature_std, clip)]
+    )
+    m = centres.shape[0]
+    penalty = np.zeros((phi.shape[1], phi.shape[1]))
+    penalty[:m, :m] = kernel(centres)
+    penalty[m:, m:] = np.eye(phi.shape[1] - m)
+    theta = solve_psd(phi.T @ phi / n + ridge * penalty, phi.T @ y / n)
+    residual = y - phi @ theta
+    r2 = 1.0 - float(residual @ residual) / n if np.any(y) else 0.0
+    value = KernelValueFunction(kernel, centres, theta[:m], theta[m:], feature_mean, feature_std, mean, scale, clip)
+    return value, r2

@@ -12,15 +12,21 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from scipy.linalg import cho_factor, cho_solve
 
 from sb3_rkhs.common.base import BaseKernelActorCritic
+from sb3_rkhs.common.constants import SCALE_EPS
 from sb3_rkhs.common.critic import CriticFit, compatible_gram
-from sb3_rkhs.common.policies import BaseGaussianPolicy
+from sb3_rkhs.common.policies import LOG_2PI, BaseGaussianPolicy
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.schedules import log_sigma_gradient
 
-#: ``sigma_mode="gradient"`` caps σ at this many action half-ranges (wider noise is clipped by the box anyway)
+#: ``sigma_mode="gradient"`` and ``"natural"`` cap σ at this many action half-ranges (wider noise is
+#: clipped by the box anyway)
 SIGMA_MAX_FRACTION = 2.0
+
+#: added to the diagonal of the trust region's normal equations, relative to 1 (they are scaled to O(1))
+JITTER = 1e-10
 
 
 def _take(array: np.ndarray, index: np.ndarray | None) -> np.ndarray:
@@ -36,12 +42,15 @@ class GaussianCompatibleFactors:
     :param state_features: (N, p) features whose Gram is the state factor, or None for the state
         kernel's block passed to :meth:`gram`
     :param extra_features: (N, q) features whose Gram is added as it is, or None
+    :param added_state_features: (N, r) features whose Gram is added to the state factor (an additive
+        linear kernel's), or None
     """
 
     noise: np.ndarray
     B: np.ndarray | None
     state_features: np.ndarray | None = None
     extra_features: np.ndarray | None = None
+    added_state_features: np.ndarray | None = None
 
     def gram(self, rows: np.ndarray | None, cols: np.ndarray | None, state_gram: np.ndarray) -> np.ndarray:
         """The rows × cols block of the compatible Gram matrix (the whole square one for None, None)."""
@@ -49,6 +58,9 @@ class GaussianCompatibleFactors:
             state_factor = state_gram
         else:
             state_factor = _take(self.state_features, rows) @ _take(self.state_features, cols).T
+        if self.added_state_features is not None:
+            added = self.added_state_features
+            state_factor = state_factor + _take(added, rows) @ _take(added, cols).T
         square = rows is None and cols is None
         gram = compatible_gram(
             state_factor, _take(self.noise, rows), self.B, None if square else _take(self.noise, cols)
@@ -56,6 +68,34 @@ class GaussianCompatibleFactors:
         if self.extra_features is not None:
             gram = gram + _take(self.extra_features, rows) @ _take(self.extra_features, cols).T
         return gram
+
+
+@dataclass
+class IncrementBasis:
+    """The finite basis in which the trust-region steps move the mean on a batch.
+
+    :param features: (N, p) Φ: the change of the mean at the batch's states per unit coefficient
+        (the same for every action dimension)
+    :param penalty: (p, p) R: a step's squared norm in the representation's geometry is tr(βᵀ R β)
+    :param context: what the representation needs to turn coefficients into a direction
+    """
+
+    features: np.ndarray
+    penalty: np.ndarray
+    context: Any = None
+
+
+def gaussian_kl(mean_p: np.ndarray, log_sigma_p: np.ndarray, mean_q: np.ndarray, log_sigma_q: np.ndarray) -> float:
+    """Mean over rows of KL(N(mean_p, diag σ_p²) ‖ N(mean_q, diag σ_q²)).
+
+    :param mean_p: (N, m) means of the first Gaussians
+    :param log_sigma_p: (m,) their log standard deviations
+    :param mean_q: (N, m) means of the second
+    :param log_sigma_q: (m,) theirs
+    """
+    var_p, var_q = np.exp(2.0 * log_sigma_p), np.exp(2.0 * log_sigma_q)
+    per_dim = log_sigma_q - log_sigma_p + (var_p + (mean_p - mean_q) ** 2) / (2.0 * var_q) - 0.5
+    return float(np.mean(np.sum(per_dim, axis=1)))
 
 
 class GaussianKernelActorCritic(BaseKernelActorCritic):
@@ -92,6 +132,14 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
         """
         return None
 
+    def _compatible_added_state_features(self, observations: np.ndarray) -> np.ndarray | None:
+        """Features whose Gram adds to the compatible kernel's state factor (an additive linear
+        kernel's, in an RKHS mean with a linear part), or None.
+
+        :param observations: the batch's states
+        """
+        return None
+
     def _compatible_extra_features(self, batch: EpisodeBatch, noise: np.ndarray) -> np.ndarray | None:
         """Further compatible features added to the Gram as they are (ParaC's centre parameters), or None.
 
@@ -109,6 +157,7 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
             self._action_correlation(),
             self._compatible_state_features(batch.observations),
             self._compatible_extra_features(batch, noise),
+            self._compatible_added_state_features(batch.observations),
         )
 
     def _score_coefficients(self, batch: EpisodeBatch, weights: np.ndarray) -> np.ndarray:
@@ -134,6 +183,94 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
         candidates = policy.log_prob_from_mean(means[None] + steps[:, None, None] * deltas[None], batch.actions)
         return candidates - current[None]
 
+    # ----------------------------------------------------------------- trust region
+    def _increment_basis(self, batch: EpisodeBatch) -> IncrementBasis:
+        """The basis of the trust-region steps on this batch (representations that support them override it)."""
+        raise NotImplementedError(f"{type(self).__name__} has no trust-region basis")
+
+    def _increment_direction(self, basis: IncrementBasis, coefficients: np.ndarray) -> Any:
+        """The direction whose change of the mean on the batch is ``basis.features @ coefficients``.
+
+        :param basis: the batch's basis
+        :param coefficients: (p, m) coefficients
+        """
+        raise NotImplementedError(f"{type(self).__name__} has no trust-region basis")
+
+    def _trust_region_update(self, batch: EpisodeBatch, advantages: np.ndarray) -> Any:
+        """Up to ``n_epochs`` natural steps of the mean (and of log σ, with ``sigma_mode="natural"``)
+        on the batch, each of KL ``step_kl``, stopped before the KL from the batch's policy exceeds
+        ``target_kl``; then the total step is applied to the representation.
+
+        Each step ascends the clipped importance-weighted objective of PPO,
+        E[min(ρ_t Â_t, clip(ρ_t, 1 ± ε) Â_t)], whose gradient in the mean at step t is
+        ρ_t Â_t Σ⁻¹(a_t − μ_t) where the weight is not clipped and 0 where it is. Its natural
+        gradient in the basis Φ (the Fisher matrix of the mean is E[φφᵀ] ⊗ Σ⁻¹) is the ridge
+        regression (Φᵀ Φ / N + ridge · R)⁻¹ Φᵀ Y / N of the targets Y_t = w_t (a_t − μ_t), Σ
+        cancelling; this is the compatible critic's least-squares solution with the expectation
+        over actions taken exactly (Kakade 2001; Peters & Schaal 2008). The step η makes the KL
+        between the Gaussians before and after it equal ``step_kl``: ½ η² E‖Δμ / σ‖² = step_kl.
+        log σ takes the natural step ``sigma_lr`` · E[w (z² − 1)] / 2 (its Fisher information is 2).
+
+        :param batch: the iteration's batch
+        :param advantages: (N,) the advantages of its steps
+        :return: the total step, as a direction of the representation
+        """
+        policy = self.policy
+        obs, actions = batch.observations, batch.actions
+        n = obs.shape[0]
+        scaled = advantages
+        if self.normalize_advantage:
+            std = float(np.std(advantages))
+            scaled = (advantages - np.mean(advantages)) / (std if std > SCALE_EPS else 1.0)
+        basis = self._increment_basis(batch)
+        phi = basis.features
+        gram = phi.T @ phi / n + self.grad_ridge * basis.penalty
+        factor = cho_factor(gram + JITTER * np.eye(gram.shape[0]), lower=True, check_finite=False)
+        mean_old, log_sigma_old = policy.mean(obs), policy.log_sigma.copy()
+        mean, log_sigma = mean_old.copy(), log_sigma_old.copy()
+        log_prob_old = policy.log_prob_from_mean(mean_old, actions)
+        half = policy.action_half_range
+        log_sigma_bounds = np.log(self.sigma_min * half), np.log(SIGMA_MAX_FRACTION * half)
+        clip = self.clip_range_schedule(self._current_progress_remaining)
+        total = np.zeros((phi.shape[1], policy.action_dim))
+        kl, epochs, clipped_fraction = 0.0, 0, 0.0
+        for epoch in range(self.n_epochs):
+            sigma = np.exp(log_sigma)
+            z = (actions - mean) / sigma
+            log_ratio = (
+                -0.5 * np.sum(z * z, axis=1) - np.sum(log_sigma) - 0.5 * policy.action_dim * LOG_2PI - log_prob_old
+            )
+            ratio = np.exp(log_ratio)
+            clipped = ((ratio > 1.0 + clip) & (scaled > 0)) | ((ratio < 1.0 - clip) & (scaled < 0))
+            weights = np.where(clipped, 0.0, ratio * scaled)
+            coefficients = cho_solve(factor, phi.T @ (weights[:, None] * (actions - mean)) / n, check_finite=False)
+            delta = phi @ coefficients
+            spread = float(np.mean(np.sum((delta / sigma) ** 2, axis=1)))
+            if not spread > 0:
+                break
+            eta = np.sqrt(2.0 * self.step_kl / spread)
+            new_mean = mean + eta * delta
+            new_log_sigma = log_sigma
+            if self.sigma_mode == "natural":
+                step = self.sigma_lr * np.mean(weights[:, None] * (z * z - 1.0), axis=0) / 2.0
+                new_log_sigma = np.clip(log_sigma + step, *log_sigma_bounds)
+            new_kl = gaussian_kl(mean_old, log_sigma_old, new_mean, new_log_sigma)
+            if new_kl > self.target_kl and epoch > 0:
+                break
+            mean, log_sigma, kl = new_mean, new_log_sigma, new_kl
+            total += eta * coefficients
+            epochs += 1
+            clipped_fraction = float(np.mean(clipped))
+        direction = self._increment_direction(basis, total)
+        self._apply_step(direction, 1.0, batch)
+        if self.sigma_mode == "natural":
+            policy.log_sigma = log_sigma
+            self.logger.record("train/sigma", float(np.mean(policy.sigma / half)))
+        self.logger.record("train/n_epochs", epochs)
+        self.logger.record("train/approx_kl", kl)
+        self.logger.record("train/clip_fraction", clipped_fraction)
+        return direction
+
     def _update_exploration(self, batch: EpisodeBatch, fit: CriticFit) -> None:
         """σ ← decay, schedule, or a likelihood-ratio step on log σ; floored at ``sigma_min``."""
         policy = self.policy
@@ -143,9 +280,10 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
         elif self.sigma_mode == "schedule":
             assert self.sigma_schedule_fn is not None
             sigma = self.sigma_schedule_fn(self._current_progress_remaining) * half
-        else:
+        else:  # "gradient", or "natural" after a line-search step: the log σ gradient, over its Fisher 2
             noise = policy.standardized_noise(batch.observations, batch.actions)
-            sigma = np.exp(policy.log_sigma + self.sigma_lr * log_sigma_gradient(noise, fit.advantages))
+            rate = self.sigma_lr / 2.0 if self.sigma_mode == "natural" else self.sigma_lr
+            sigma = np.exp(policy.log_sigma + rate * log_sigma_gradient(noise, fit.advantages))
             sigma = np.minimum(sigma, SIGMA_MAX_FRACTION * half)
         policy.sigma = np.maximum(sigma, self.sigma_min * half)
         self.logger.record("train/sigma", float(np.mean(policy.sigma / half)))

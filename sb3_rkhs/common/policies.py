@@ -19,6 +19,7 @@ import torch as th
 from gymnasium import spaces
 
 from sb3_rkhs.common.validation import check_positive
+from sb3_rkhs.kernels import ScalarKernel
 
 LOG_2PI = float(np.log(2.0 * np.pi))
 
@@ -96,6 +97,10 @@ class BaseKernelPolicy(ABC):
     @abstractmethod
     def state_gram(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
         """The scalar state kernel's Gram matrix κ(X, Y) (the kernel of the loop's baseline V)."""
+
+    @abstractmethod
+    def resolved_state_kernel(self) -> ScalarKernel:
+        """The scalar state kernel κ (a RuntimeError while it waits for the first batch)."""
 
     def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:  # noqa: B027 (a no-op by default)
         """Resolve what the representation takes from the first batch of states (no-op once known).

@@ -1,7 +1,9 @@
-"""Episode batches and discounted returns-to-go, shared by every controller's actor-critic loop.
+"""Batches of episodes, discounted returns-to-go and GAE(λ) advantages, shared by every controller's loop.
 
-A batch holds whole episodes, stored flat in episode-major order (all steps of episode 0, then
-episode 1, ...). Per-episode quantities are recovered by scattering into padded
+A batch holds whole episodes, or the segments of episodes that a fixed number of env steps
+covers (an episode cut by the batch's end continues in the next batch), stored flat in
+episode-major order (all steps of episode or segment 0, then 1, ...). Per-episode quantities are
+recovered by scattering into padded
 ``(n_episodes, max_len)`` arrays, so that returns and importance weights are computed with
 vectorised recurrences over time rather than Python loops over samples.
 """
@@ -14,15 +16,16 @@ from scipy.signal import lfilter
 
 @dataclass
 class EpisodeBatch:
-    """Whole episodes collected with one policy.
+    """Whole episodes (or segments of episodes) collected with one policy.
 
     :param observations: (N, d) states s_t in which the actions were taken
     :param actions: (N, m) sampled actions, unclipped (the env received them clipped)
     :param rewards: (N,) rewards r_t
     :param episode_ids: (N,) index of the episode of each step, non-decreasing from 0
     :param timesteps: (N,) step index t within its episode
-    :param terminated: (n_episodes,) whether each episode ended in a terminal state
-    :param final_observations: (n_episodes, d) observation after each episode's last step
+    :param terminated: (n_episodes,) whether each episode ended in a terminal state (False for a time
+        limit and for a segment cut by the batch's end)
+    :param final_observations: (n_episodes, d) observation after each episode's or segment's last step
     """
 
     observations: np.ndarray
@@ -88,3 +91,32 @@ def discounted_returns(batch: EpisodeBatch, gamma: float, bootstrap_values: np.n
     # after each episode's end sits before its start once reversed and contributes nothing.
     returns = lfilter([1.0], [1.0, -gamma], rewards[:, ::-1], axis=1)[:, ::-1]
     return batch.flat(returns)
+
+
+def gae_advantages(
+    batch: EpisodeBatch, values: np.ndarray, bootstrap_values: np.ndarray, gamma: float, gae_lambda: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Generalised advantage estimates GAE(λ) (Schulman et al. 2016) inside each episode or segment.
+
+    δ_t = r_t + γ V(s_{t+1}) − V(s_t) and Â_t = Σ_k (γλ)^k δ_{t+k} up to the segment's end. After a
+    segment's last step, V(s_{T+1}) is 0 if the episode terminated there and ``bootstrap_values``
+    otherwise (a time limit, or a batch that cut the episode).
+
+    :param batch: episodes or segments of episodes
+    :param values: (N,) V(s_t) at the batch's states
+    :param bootstrap_values: (n_segments,) V at each segment's final observation
+    :param gamma: discount factor
+    :param gae_lambda: λ in [0, 1] (0: one-step TD errors, 1: Monte Carlo returns minus V)
+    :return: the (N,) advantages and the (N,) λ-returns Â_t + V(s_t), the value function's targets
+    """
+    v = batch.padded(np.asarray(values, dtype=float))
+    rewards = batch.padded(batch.rewards)
+    v_next = np.zeros_like(v)
+    v_next[:, :-1] = v[:, 1:]
+    last = batch.episode_lengths - 1
+    segments = np.arange(batch.n_episodes)
+    v_next[segments, last] = np.where(batch.terminated, 0.0, np.asarray(bootstrap_values, dtype=float))
+    # the padding after each end has r = V = V_next = 0, so δ = 0 there and nothing leaks backwards
+    deltas = rewards + gamma * v_next - v
+    advantages = batch.flat(lfilter([1.0], [1.0, -gamma * gae_lambda], deltas[:, ::-1], axis=1)[:, ::-1])
+    return advantages, advantages + values

@@ -11,7 +11,7 @@ from stable_baselines3.common.utils import FloatSchedule, LinearSchedule
 
 from sb3_rkhs.common.constants import SCALE_EPS
 
-SIGMA_MODES = ("decay", "schedule", "gradient")
+SIGMA_MODES = ("natural", "decay", "schedule", "gradient")
 
 
 def as_schedule(value: float | str | Callable[[float], float], name: str) -> FloatSchedule:

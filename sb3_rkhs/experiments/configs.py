@@ -26,6 +26,7 @@ entry's ``n_timesteps`` in the set's folder (the ``zoo`` folder for the ``defaul
 
 import ast
 import copy
+import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -82,6 +83,9 @@ ZOO_SIMILAR_TASK: dict[str, str] = {
 
 #: the reference algorithm whose config entry sets each env's env-step budget
 BUDGET_ALGO = "rkhs_ac"
+
+#: the keys of a zoo entry that configure the run, not the algorithm's constructor
+ZOO_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "env_wrapper", "callback", "monitor_kwargs", "policy")
 
 #: zoo keys the runner does not support (it raises instead of silently ignoring them)
 UNSUPPORTED_KEYS = ("frame_stack", "vec_env_wrapper", "noise_type", "noise_std", "replay_buffer_class")
@@ -374,14 +378,23 @@ def _set_entry(algo: str, env_id: str, folder: Path, config_set: str) -> tuple[d
             f"no {config_set} config for {algo} on {env_id}: neither {own_path} nor {reference_path} has an entry"
         )
     hyperparams = copy.deepcopy(reference[env_id])
-    hyperparams["policy"] = next(iter(algorithm_class(algo).policy_aliases))
+    cls = algorithm_class(algo)
+    policy_name, policy_class = next(iter(cls.policy_aliases.items()))
+    hyperparams["policy"] = policy_name
     budget = hyperparams.pop("max_centres", None)
+    # the options that the comparator (or its policy) does not have: RKHSPolicy's linear part, ...
+    dropped = sorted(key for key in hyperparams if key not in ZOO_KEYS and key not in inspect.signature(cls).parameters)
+    if "policy_kwargs" in hyperparams:
+        policy_kwargs = _as_kwargs(hyperparams["policy_kwargs"])
+        accepted = inspect.signature(policy_class).parameters
+        dropped += sorted(f"policy_kwargs.{key}" for key in policy_kwargs if key not in accepted)
+        hyperparams["policy_kwargs"] = {key: value for key, value in policy_kwargs.items() if key in accepted}
+    for key in dropped:
+        hyperparams.pop(key, None)
     if budget is not None:
         hyperparams = with_centre_budget(algo, hyperparams, budget)
-    return (
-        hyperparams,
-        f"{display_path(reference_path)}[{env_id}] with policy {hyperparams['policy']} (no {own_path.name} entry)",
-    )
+    source = f"{display_path(reference_path)}[{env_id}] with policy {policy_name} (no {own_path.name} entry)"
+    return hyperparams, source + (f", without {dropped}" if dropped else "")
 
 
 def _zoo_baseline_entry(algo: str, env_id: str) -> tuple[dict[str, Any], str]:

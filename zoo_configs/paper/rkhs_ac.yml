@@ -23,12 +23,17 @@
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
+  n_steps: null      # whole episodes (n_episodes), the paper's batches
+  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
+  gradient: vanilla
+  sigma_mode: decay
+  tolerance: 1.0e-4
   max_centres: 20
   gamma: 0.99
   n_episodes: 10
   step_size: 'importance'
   sigma_decay: 0.93
-  policy_kwargs: "dict(sigma_init=0.5)"
+  policy_kwargs: "dict(sigma_init=0.5, bandwidth='range', linear=False)"
 
 # MountainCar, seeds 0-4, 200k env steps, deterministic evaluation on 1000 episodes every 10k steps
 # (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 18.41, 18.61, 19.15,
@@ -44,6 +49,10 @@ rkhs/Toy-v0:
 rkhs/MountainCar-v0:
   n_timesteps: 200000
   policy: 'RKHSPolicy'
+  n_steps: null      # whole episodes (n_episodes), the paper's batches
+  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
+  gradient: vanilla
+  sigma_mode: decay
   max_centres: 50
   gamma: 0.99
   n_episodes: 20    # 10 episodes per iteration gave noisy gradients and curves that peaked then fell
@@ -53,7 +62,7 @@ rkhs/MountainCar-v0:
   tolerance: 0.0    # always use the whole budget of 50 centres
   bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
   # sigma_init 2.0: 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
-  policy_kwargs: "dict(sigma_init=2.0)"
+  policy_kwargs: "dict(sigma_init=2.0, bandwidth='range', linear=False)"
 
 # PendulumSwingup, seeds 0-4, 1M env steps, deterministic evaluation on 50 episodes every 52k steps
 # (python benchmarks/zoo_targets.py --envs pendulum --seeds 5): final discounted returns 64.3, 63.8,
@@ -66,6 +75,10 @@ rkhs/MountainCar-v0:
 rkhs/PendulumSwingup-v0:
   n_timesteps: 1000000
   policy: 'RKHSPolicy'
+  n_steps: null      # whole episodes (n_episodes), the paper's batches
+  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
+  gradient: vanilla
+  sigma_mode: decay
   max_centres: 100
   gamma: 0.99
   n_episodes: 10
@@ -74,7 +87,7 @@ rkhs/PendulumSwingup-v0:
   sigma_decay: 0.99  # 0.985 plateaued at 52 discounted on seed 0; 0.98 at 45
   tolerance: 0.0    # use all 100 centres (the default tolerance 1e-4 kept only 14-16)
   # sigma_init 1.0: one half-range (3 N m)
-  policy_kwargs: "dict(sigma_init=1.0)"
+  policy_kwargs: "dict(sigma_init=1.0, bandwidth='range', linear=False)"
 
 # Quadcopter race, seeds 0-4, 30k env steps, deterministic evaluation on 10 episodes every 3k steps
 # (python benchmarks/zoo_targets.py --envs quadcopter --seeds 5 --quadcopter-steps 30000
@@ -86,6 +99,10 @@ rkhs/PendulumSwingup-v0:
 rkhs/Quadcopter-v0:
   n_timesteps: 30000  # the race's budget (SAC takes about 12 minutes per run here)
   policy: 'RKHSPolicy'
+  n_steps: null      # whole episodes (n_episodes), the paper's batches
+  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
+  gradient: vanilla
+  sigma_mode: decay
   max_centres: 100
   gamma: 0.99
   n_episodes: 10
@@ -97,7 +114,7 @@ rkhs/Quadcopter-v0:
   # rad/s; F N): the kernel resolves position at 1 m and velocity at 2 m/s and is nearly flat in
   # attitude, rates and thrust. "range" (10 m in position) could not tell the start from the
   # target: 3 seeds at 30k steps ended at 19.3 mean with bandwidth_scale 3, against 35.9 with these.
-  policy_kwargs: "dict(sigma_init=0.5, bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"
+  policy_kwargs: "dict(sigma_init=0.5, bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0], linear=False)"
 
 # A standard Gymnasium task (horizon 200), to show that any Box-action env works. Measured on one
 # seed only (seed 0, 10 evaluation episodes every 20k steps): -1071.7 at the start, -232.7 at 40k,
@@ -106,6 +123,10 @@ rkhs/Quadcopter-v0:
 Pendulum-v1:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
+  n_steps: null      # whole episodes (n_episodes), the paper's batches
+  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
+  gradient: vanilla
+  sigma_mode: decay
   max_centres: 100
   gamma: 0.99
   n_episodes: 10
@@ -113,4 +134,4 @@ Pendulum-v1:
   min_ess_fraction: 0.45
   sigma_decay: 0.98
   tolerance: 0.0
-  policy_kwargs: "dict(sigma_init=1.0, bandwidth='range', bandwidth_scale=1.0)"
+  policy_kwargs: "dict(sigma_init=1.0, bandwidth='range', bandwidth_scale=1.0, linear=False)"

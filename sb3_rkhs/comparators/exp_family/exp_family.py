@@ -54,8 +54,27 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
     :param policy: ``"ExpFamilyPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
     :param gamma: discount factor γ in (0, 1]
+    :param n_steps: env steps per env per batch, as PPO collects them (episodes cross batches, a cut
+        one is bootstrapped with V); ``"auto"``: min(1024, max(256, budget // 40)) steps per batch
+        over all envs for a learn() call of ``budget`` steps; None: batches of n_episodes whole episodes
     :param n_episodes: whole episodes collected per iteration
+    :param advantage: ``"gae"`` (GAE(λ) from a kernel value function fitted on its own) or
+        ``"returns"`` (the paper's returns-to-go, regressed jointly by the kernel baseline and the
+        compatible critic)
+    :param gae_lambda: λ of GAE(λ)
+    :param normalize_advantage: scale the advantages to zero mean and unit variance over the batch
+        before the trust-region steps
+    :param value_centres: the GAE value function is kernel ridge regression on this many of the
+        batch's states (subset of regressors) plus a linear part
+    :param value_ridge: ridge of the GAE value function's kernel regression, relative to the standardised targets
     :param step_size: ``"importance"``, ``"line_search"`` or a fixed step in nats
+    :param n_epochs: the most natural steps per batch with ``step_size="trust_region"``
+    :param step_kl: the KL of each natural step of the trust region (mean over the batch's states)
+    :param target_kl: the trust region: the natural steps stop before the KL from the batch's policy exceeds it
+    :param clip_range: the trust-region steps ignore the samples whose importance weight left [1 −
+        clip_range, 1 + clip_range] in the direction of their advantage (PPO's clipping)
+    :param grad_ridge: ridge of the natural-gradient regression of the trust-region steps, relative
+        to its features' scale
     :param n_step_candidates: size of the line-search grid
     :param line_search_episodes: episodes per candidate with ``step_size="line_search"``
     :param line_search_deterministic: score rollout candidates with their greedy action (True) or by sampling
@@ -99,8 +118,19 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
         policy: str | type[ExpFamilyPolicy],
         env: GymEnv | str | None,
         gamma: float = 0.99,
-        n_episodes: int = 10,
+        n_steps: int | str | None = None,
+        n_episodes: int | None = 10,
+        advantage: str = "returns",
+        gae_lambda: float = 0.95,
+        normalize_advantage: bool = True,
+        value_centres: int = 300,
+        value_ridge: float = 1e-3,
         step_size: str | float | Schedule = "importance",
+        n_epochs: int = 10,
+        step_kl: float = 0.01,
+        target_kl: float = 0.05,
+        clip_range: float | Schedule = 0.2,
+        grad_ridge: float = 1e-3,
         n_step_candidates: int = 50,
         line_search_episodes: int = 1,
         line_search_deterministic: bool = True,
@@ -136,8 +166,19 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
             policy,
             env,
             gamma=gamma,
+            n_steps=n_steps,
             n_episodes=n_episodes,
+            advantage=advantage,
+            gae_lambda=gae_lambda,
+            normalize_advantage=normalize_advantage,
+            value_centres=value_centres,
+            value_ridge=value_ridge,
             step_size=step_size,
+            n_epochs=n_epochs,
+            step_kl=step_kl,
+            target_kl=target_kl,
+            clip_range=clip_range,
+            grad_ridge=grad_ridge,
             n_step_candidates=n_step_candidates,
             line_search_episodes=line_search_episodes,
             line_search_deterministic=line_search_deterministic,
@@ -175,6 +216,11 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
     def _validate_hyperparameters(self) -> None:
         super()._validate_hyperparameters()
         self._validate_sparsification()
+        if self.step_size == "trust_region" or self.sigma_mode == "natural":
+            raise ValueError(
+                "RKHS1's policy is not Gaussian: the trust region's natural steps (step_size='trust_region', "
+                "sigma_mode='natural') are for the Gaussian controllers; use the paper's step rules"
+            )
 
     # ----------------------------------------------------------------- representation hooks
     def _compatible_factors(self, batch: EpisodeBatch) -> CompatibleFactors:

@@ -28,7 +28,7 @@ import torch as th
 from scipy.linalg import cho_factor, cho_solve
 from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_rkhs.common.gaussian import GaussianKernelActorCritic
+from sb3_rkhs.common.gaussian import GaussianKernelActorCritic, IncrementBasis
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.validation import check_positive
 from sb3_rkhs.comparators.parametric.policies import ParametricPolicy
@@ -68,8 +68,27 @@ class ParametricActorCritic(GaussianKernelActorCritic):
     :param policy: ``"ParametricPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
     :param gamma: discount factor γ in (0, 1]
+    :param n_steps: env steps per env per batch, as PPO collects them (episodes cross batches, a cut
+        one is bootstrapped with V); ``"auto"``: min(1024, max(256, budget // 40)) steps per batch
+        over all envs for a learn() call of ``budget`` steps; None: batches of n_episodes whole episodes
     :param n_episodes: whole episodes collected per iteration
+    :param advantage: ``"gae"`` (GAE(λ) from a kernel value function fitted on its own) or
+        ``"returns"`` (the paper's returns-to-go, regressed jointly by the kernel baseline and the
+        compatible critic)
+    :param gae_lambda: λ of GAE(λ)
+    :param normalize_advantage: scale the advantages to zero mean and unit variance over the batch
+        before the trust-region steps
+    :param value_centres: the GAE value function is kernel ridge regression on this many of the
+        batch's states (subset of regressors) plus a linear part
+    :param value_ridge: ridge of the GAE value function's kernel regression, relative to the standardised targets
     :param step_size: ``"importance"``, ``"line_search"`` or a fixed step in action half-ranges
+    :param n_epochs: the most natural steps per batch with ``step_size="trust_region"``
+    :param step_kl: the KL of each natural step of the trust region (mean over the batch's states)
+    :param target_kl: the trust region: the natural steps stop before the KL from the batch's policy exceeds it
+    :param clip_range: the trust-region steps ignore the samples whose importance weight left [1 −
+        clip_range, 1 + clip_range] in the direction of their advantage (PPO's clipping)
+    :param grad_ridge: ridge of the natural-gradient regression of the trust-region steps, relative
+        to its features' scale
     :param n_step_candidates: size of the line-search grid
     :param line_search_episodes: episodes per candidate with ``step_size="line_search"``
     :param line_search_deterministic: score rollout candidates with their mean action (True) or by sampling
@@ -113,8 +132,19 @@ class ParametricActorCritic(GaussianKernelActorCritic):
         policy: str | type[ParametricPolicy],
         env: GymEnv | str | None,
         gamma: float = 0.99,
-        n_episodes: int = 10,
+        n_steps: int | str | None = None,
+        n_episodes: int | None = 10,
+        advantage: str = "returns",
+        gae_lambda: float = 0.95,
+        normalize_advantage: bool = True,
+        value_centres: int = 300,
+        value_ridge: float = 1e-3,
         step_size: str | float | Schedule = "importance",
+        n_epochs: int = 10,
+        step_kl: float = 0.01,
+        target_kl: float = 0.05,
+        clip_range: float | Schedule = 0.2,
+        grad_ridge: float = 1e-3,
         n_step_candidates: int = 50,
         line_search_episodes: int = 1,
         line_search_deterministic: bool = True,
@@ -147,8 +177,19 @@ class ParametricActorCritic(GaussianKernelActorCritic):
             policy,
             env,
             gamma=gamma,
+            n_steps=n_steps,
             n_episodes=n_episodes,
+            advantage=advantage,
+            gae_lambda=gae_lambda,
+            normalize_advantage=normalize_advantage,
+            value_centres=value_centres,
+            value_ridge=value_ridge,
             step_size=step_size,
+            n_epochs=n_epochs,
+            step_kl=step_kl,
+            target_kl=target_kl,
+            clip_range=clip_range,
+            grad_ridge=grad_ridge,
             n_step_candidates=n_step_candidates,
             line_search_episodes=line_search_episodes,
             line_search_deterministic=line_search_deterministic,
@@ -186,6 +227,8 @@ class ParametricActorCritic(GaussianKernelActorCritic):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         check_positive("fisher_ridge", self.fisher_ridge)
+        if self.step_size == "trust_region" and self.adapt_centres:
+            raise ValueError("the trust region moves the weights of fixed centres: it cannot adapt the centres (ParaC)")
         if self.natural and self.gradient == "natural":
             raise ValueError(
                 "natural=True preconditions the vanilla gradient by F⁻¹; gradient='natural' uses the critic's "
@@ -317,6 +360,14 @@ class ParametricActorCritic(GaussianKernelActorCritic):
             return super()._candidate_log_ratios(batch, direction, steps)
         return self._log_ratios_by_evaluation(batch, direction, steps)
 
+    def _increment_basis(self, batch: EpisodeBatch) -> IncrementBasis:
+        """The trust region moves the weights W: Φ = κ(S, C), with the Euclidean penalty (R = I)."""
+        features = self.policy.features(batch.observations)
+        return IncrementBasis(features, np.eye(features.shape[1]))
+
+    def _increment_direction(self, basis: IncrementBasis, coefficients: np.ndarray) -> ParametricDirection:
+        return ParametricDirection(coefficients)
+
     def _log_update(self, direction: ParametricDirection) -> None:
         self.logger.record("train/grad_norm", float(np.linalg.norm(direction.vector())))
         self.logger.record("train/weight_norm", float(np.linalg.norm(self.policy.weights)))
@@ -333,8 +384,19 @@ class NaturalActorCritic(ParametricActorCritic):
         policy: str | type[ParametricPolicy],
         env: GymEnv | str | None,
         gamma: float = 0.99,
-        n_episodes: int = 10,
+        n_steps: int | str | None = None,
+        n_episodes: int | None = 10,
+        advantage: str = "returns",
+        gae_lambda: float = 0.95,
+        normalize_advantage: bool = True,
+        value_centres: int = 300,
+        value_ridge: float = 1e-3,
         step_size: str | float | Schedule = "importance",
+        n_epochs: int = 10,
+        step_kl: float = 0.01,
+        target_kl: float = 0.05,
+        clip_range: float | Schedule = 0.2,
+        grad_ridge: float = 1e-3,
         n_step_candidates: int = 50,
         line_search_episodes: int = 1,
         line_search_deterministic: bool = True,
@@ -367,8 +429,19 @@ class NaturalActorCritic(ParametricActorCritic):
             policy,
             env,
             gamma=gamma,
+            n_steps=n_steps,
             n_episodes=n_episodes,
+            advantage=advantage,
+            gae_lambda=gae_lambda,
+            normalize_advantage=normalize_advantage,
+            value_centres=value_centres,
+            value_ridge=value_ridge,
             step_size=step_size,
+            n_epochs=n_epochs,
+            step_kl=step_kl,
+            target_kl=target_kl,
+            clip_range=clip_range,
+            grad_ridge=grad_ridge,
             n_step_candidates=n_step_candidates,
             line_search_episodes=line_search_episodes,
             line_search_deterministic=line_search_deterministic,
@@ -410,8 +483,19 @@ class ParametricCentresActorCritic(ParametricActorCritic):
         policy: str | type[ParametricPolicy],
         env: GymEnv | str | None,
         gamma: float = 0.99,
-        n_episodes: int = 10,
+        n_steps: int | str | None = None,
+        n_episodes: int | None = 10,
+        advantage: str = "returns",
+        gae_lambda: float = 0.95,
+        normalize_advantage: bool = True,
+        value_centres: int = 300,
+        value_ridge: float = 1e-3,
         step_size: str | float | Schedule = "importance",
+        n_epochs: int = 10,
+        step_kl: float = 0.01,
+        target_kl: float = 0.05,
+        clip_range: float | Schedule = 0.2,
+        grad_ridge: float = 1e-3,
         n_step_candidates: int = 50,
         line_search_episodes: int = 1,
         line_search_deterministic: bool = True,
@@ -444,8 +528,19 @@ class ParametricCentresActorCritic(ParametricActorCritic):
             policy,
             env,
             gamma=gamma,
+            n_steps=n_steps,
             n_episodes=n_episodes,
+            advantage=advantage,
+            gae_lambda=gae_lambda,
+            normalize_advantage=normalize_advantage,
+            value_centres=value_centres,
+            value_ridge=value_ridge,
             step_size=step_size,
+            n_epochs=n_epochs,
+            step_kl=step_kl,
+            target_kl=target_kl,
+            clip_range=clip_range,
+            grad_ridge=grad_ridge,
             n_step_candidates=n_step_candidates,
             line_search_episodes=line_search_episodes,
             line_search_deterministic=line_search_deterministic,
