@@ -85,6 +85,61 @@ class IncrementBasis:
     context: Any = None
 
 
+class NaturalRegression:
+    """The natural gradient of a Gaussian mean μ(s) = Φ(s) β in a finite basis, as a ridge regression.
+
+    The Fisher information of the mean's coefficients is E[φφᵀ] ⊗ Σ⁻¹ and the gradient of
+    E[w log π(a|s)] is E[φ ⊗ Σ⁻¹ w (a − μ)], so the natural gradient, with the ridge
+    ``ridge`` · R ⊗ Σ⁻¹ on the Fisher, is (Φᵀ Φ / N + ridge R)⁻¹ Φᵀ [w (a − μ)] / N: Σ cancels, and
+    one Cholesky factor serves every step on the batch. (It is also the least-squares fit of
+    w_t Σ⁻¹(a_t − μ_t) by the compatible features φ ⊗ Σ^{-1/2}(a − μ) with the expectation over
+    actions taken exactly: the compatible critic's weights.)
+
+    :param features: (N, p) Φ at the batch's states
+    :param penalty: (p, p) R, the basis' squared norm
+    :param ridge: the ridge
+    """
+
+    def __init__(self, features: np.ndarray, penalty: np.ndarray, ridge: float) -> None:
+        self.features = features
+        gram = features.T @ features / features.shape[0] + ridge * penalty
+        self._factor = cho_factor(gram + JITTER * np.eye(gram.shape[0]), lower=True, check_finite=False)
+
+    def coefficients(self, weights: np.ndarray, residuals: np.ndarray) -> np.ndarray:
+        """(p, m) natural-gradient coefficients of E[w log π]: the regression of w_t (a_t − μ_t).
+
+        :param weights: (N,) per-sample weights w_t
+        :param residuals: (N, m) a_t − μ(s_t)
+        """
+        targets = self.features.T @ (weights[:, None] * residuals) / self.features.shape[0]
+        return cho_solve(self._factor, targets, check_finite=False)
+
+
+def kl_step(delta: np.ndarray, sigma: np.ndarray, step_kl: float) -> float | None:
+    """The step η along a change of the mean Δ whose KL is ``step_kl``: ½ η² E‖Δ / σ‖² = step_kl
+    (exact for Gaussians with a fixed σ); None when Δ is zero.
+
+    :param delta: (N, m) change of the mean per unit step at the batch's states
+    :param sigma: (m,) the standard deviations
+    :param step_kl: the KL of the step
+    """
+    spread = float(np.mean(np.sum((delta / sigma) ** 2, axis=1)))
+    return float(np.sqrt(2.0 * step_kl / spread)) if spread > 0 else None
+
+
+def clipped_weights(ratio: np.ndarray, advantages: np.ndarray, clip: float) -> tuple[np.ndarray, np.ndarray]:
+    """PPO's clipped objective E[min(ρ Â, clip(ρ, 1 ± ε) Â)] differentiated in the policy: the weights
+    ρ_t Â_t of ∇ log π, 0 for the samples whose ratio left [1 − ε, 1 + ε] in the direction of Â_t.
+
+    :param ratio: (N,) importance weights π/π_old
+    :param advantages: (N,) advantages
+    :param clip: ε
+    :return: the (N,) weights and the (N,) mask of the clipped samples
+    """
+    clipped = ((ratio > 1.0 + clip) & (advantages > 0)) | ((ratio < 1.0 - clip) & (advantages < 0))
+    return np.where(clipped, 0.0, ratio * advantages), clipped
+
+
 def gaussian_kl(mean_p: np.ndarray, log_sigma_p: np.ndarray, mean_q: np.ndarray, log_sigma_q: np.ndarray) -> float:
     """Mean over rows of KL(N(mean_p, diag σ_p²) ‖ N(mean_q, diag σ_q²)).
 
@@ -217,15 +272,13 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
         """
         policy = self.policy
         obs, actions = batch.observations, batch.actions
-        n = obs.shape[0]
         scaled = advantages
         if self.normalize_advantage:
             std = float(np.std(advantages))
             scaled = (advantages - np.mean(advantages)) / (std if std > SCALE_EPS else 1.0)
         basis = self._increment_basis(batch)
         phi = basis.features
-        gram = phi.T @ phi / n + self.grad_ridge * basis.penalty
-        factor = cho_factor(gram + JITTER * np.eye(gram.shape[0]), lower=True, check_finite=False)
+        regression = NaturalRegression(phi, basis.penalty, self.grad_ridge)
         mean_old, log_sigma_old = policy.mean(obs), policy.log_sigma.copy()
         mean, log_sigma = mean_old.copy(), log_sigma_old.copy()
         log_prob_old = policy.log_prob_from_mean(mean_old, actions)
@@ -240,15 +293,12 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
             log_ratio = (
                 -0.5 * np.sum(z * z, axis=1) - np.sum(log_sigma) - 0.5 * policy.action_dim * LOG_2PI - log_prob_old
             )
-            ratio = np.exp(log_ratio)
-            clipped = ((ratio > 1.0 + clip) & (scaled > 0)) | ((ratio < 1.0 - clip) & (scaled < 0))
-            weights = np.where(clipped, 0.0, ratio * scaled)
-            coefficients = cho_solve(factor, phi.T @ (weights[:, None] * (actions - mean)) / n, check_finite=False)
+            weights, clipped = clipped_weights(np.exp(log_ratio), scaled, clip)
+            coefficients = regression.coefficients(weights, actions - mean)
             delta = phi @ coefficients
-            spread = float(np.mean(np.sum((delta / sigma) ** 2, axis=1)))
-            if not spread > 0:
+            eta = kl_step(delta, sigma, self.step_kl)
+            if eta is None:
                 break
-            eta = np.sqrt(2.0 * self.step_kl / spread)
             new_mean = mean + eta * delta
             new_log_sigma = log_sigma
             if self.sigma_mode == "natural":

@@ -1,0 +1,309 @@
+"""The default learner's pieces against independent computations: GAE on hand-made trajectories,
+batches of env steps that cross episodes, the step budget, the kernel value function, the natural
+regression and the KL step, backward elimination, the linear part's statistics, and the paper's
+setting reproducing its Toy curve number for number."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from conftest import H_TOY, TOY
+from scipy.integrate import quad
+from scipy.stats import norm
+from stable_baselines3.common.callbacks import CallbackList
+from stable_baselines3.common.env_util import make_vec_env
+
+from sb3_rkhs import ParametricActorCritic, RKHSActorCritic
+from sb3_rkhs.common.critic import fit_value_function, standardised_features
+from sb3_rkhs.common.gaussian import NaturalRegression, clipped_weights, gaussian_kl, kl_step
+from sb3_rkhs.common.rollout import EpisodeBatch, gae_advantages
+from sb3_rkhs.experiments.curves import CurveCallback
+from sb3_rkhs.kernels import ScalarKernel
+from sb3_rkhs.matching_pursuit import backward_elimination
+from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
+
+
+def segments(lengths, terminated) -> EpisodeBatch:
+    """A batch of segments of the given lengths with rewards 1, 2, 3, ... and 1-D states 0.1 t."""
+    n = sum(lengths)
+    ids = np.repeat(np.arange(len(lengths)), lengths)
+    steps = np.concatenate([np.arange(k) for k in lengths])
+    return EpisodeBatch(
+        observations=0.1 * np.arange(n)[:, None],
+        actions=np.zeros((n, 1)),
+        rewards=np.arange(1.0, n + 1.0),
+        episode_ids=ids,
+        timesteps=steps,
+        terminated=np.asarray(terminated),
+        final_observations=np.ones((len(lengths), 1)),
+    )
+
+
+# ---------------------------------------------------------------------------------------- GAE(λ)
+def test_gae_on_a_short_trajectory_by_hand():
+    """Two segments: one terminated after 3 steps (V after it is 0), one cut after 2 (bootstrapped with V)."""
+    batch = segments([3, 2], [True, False])
+    values = np.array([0.5, -1.0, 2.0, 1.5, 0.25])
+    bootstrap = np.array([99.0, 4.0])  # the terminated segment's is ignored
+    gamma, lam = 0.9, 0.8
+    advantages, returns = gae_advantages(batch, values, bootstrap, gamma, lam)
+    r, v = batch.rewards, values
+    # segment 0: δ_2 = r_2 − V_2 (termination), δ_1 = r_1 + γ V_2 − V_1, δ_0 = r_0 + γ V_1 − V_0
+    d = [r[0] + gamma * v[1] - v[0], r[1] + gamma * v[2] - v[1], r[2] - v[2]]
+    a2 = d[2]
+    a1 = d[1] + gamma * lam * a2
+    a0 = d[0] + gamma * lam * a1
+    # segment 1: δ_4 = r_4 + γ · 4.0 − V_4 (bootstrap), δ_3 = r_3 + γ V_4 − V_3
+    e4 = r[4] + gamma * 4.0 - v[4]
+    e3 = r[3] + gamma * v[4] - v[3] + gamma * lam * e4
+    np.testing.assert_allclose(advantages, [a0, a1, a2, e3, e4], rtol=1e-12)
+    np.testing.assert_allclose(returns, advantages + values, rtol=1e-12)
+
+
+def test_gae_with_lambda_one_is_the_bootstrapped_return_minus_v_and_zero_is_the_td_error():
+    batch = segments([4], [False])
+    values = np.array([1.0, 2.0, -1.0, 0.5])
+    gamma = 0.95
+    monte_carlo, _ = gae_advantages(batch, values, np.array([3.0]), gamma, 1.0)
+    rewards = batch.rewards
+    expected = [
+        sum(gamma**k * rewards[t + k] for k in range(4 - t)) + gamma ** (4 - t) * 3.0 - values[t] for t in range(4)
+    ]
+    np.testing.assert_allclose(monte_carlo, expected, rtol=1e-12)
+    td, _ = gae_advantages(batch, values, np.array([3.0]), gamma, 0.0)
+    next_values = np.append(values[1:], 3.0)
+    np.testing.assert_allclose(td, rewards + gamma * next_values - values, rtol=1e-12)
+
+
+# ---------------------------------------------------------------------------------------- batches of steps
+class StepCounter(gym.Wrapper):
+    """Toy whose observation is the step count within the episode (so segments can be checked)."""
+
+    def reset(self, **kwargs):
+        self.t = 0
+        _, info = self.env.reset(**kwargs)
+        return np.array([0.0], dtype=np.float32), info
+
+    def step(self, action):
+        _, reward, terminated, truncated, info = self.env.step(action)
+        self.t += 1
+        return np.array([float(self.t)], dtype=np.float32), reward, terminated, truncated, info
+
+
+def collected(model: RKHSActorCritic, n_batches: int) -> list[EpisodeBatch]:
+    callback = CallbackList([])
+    callback.init_callback(model)
+    model._setup_learn(10**6, None)
+    model._steps_per_env = model.n_steps
+    return [model.collect_rollouts(callback) for _ in range(n_batches)]
+
+
+def test_batches_of_steps_cross_episode_boundaries():
+    """30-step batches on 20-step episodes: [20 (time limit), 10 (cut)], then [10 (time limit), 20 (cut)]."""
+    model = RKHSActorCritic("RKHSPolicy", StepCounter(gym.make(TOY)), n_steps=30, seed=0)
+    first, second = collected(model, 2)
+    np.testing.assert_array_equal(first.episode_lengths, [20, 10])
+    np.testing.assert_array_equal(first.observations[:, 0], np.concatenate([np.arange(20), np.arange(10)]))
+    np.testing.assert_array_equal(first.timesteps, np.concatenate([np.arange(20), np.arange(10)]))
+    np.testing.assert_array_equal(first.terminated, [False, False])  # a time limit, then the batch's cut
+    np.testing.assert_array_equal(first.final_observations[:, 0], [20.0, 10.0])  # the next observation
+    # the cut episode continues in the next batch, from the observation it was cut at
+    np.testing.assert_array_equal(second.episode_lengths, [10, 20])
+    assert second.observations[0, 0] == 10.0
+    np.testing.assert_array_equal(second.final_observations[:, 0], [20.0, 20.0])
+    assert model.num_timesteps == 60
+
+
+def test_batches_of_steps_with_several_envs_hold_each_envs_segments():
+    env = make_vec_env(TOY, n_envs=3, seed=0, wrapper_class=StepCounter)
+    model = RKHSActorCritic("RKHSPolicy", env, n_steps=25, seed=0)
+    (batch,) = collected(model, 1)
+    assert batch.n_steps == 75 and model.num_timesteps == 75
+    np.testing.assert_array_equal(batch.episode_lengths, [20, 5] * 3)  # env-major: each env's two segments
+    np.testing.assert_array_equal(batch.observations[20:25, 0], np.arange(5))
+
+
+def test_a_time_limit_is_terminal_when_not_bootstrapped():
+    model = RKHSActorCritic("RKHSPolicy", StepCounter(gym.make(TOY)), n_steps=30, seed=0, bootstrap_truncated=False)
+    (batch,) = collected(model, 1)
+    np.testing.assert_array_equal(batch.terminated, [True, False])  # the time limit ends; the cut still bootstraps
+
+
+@pytest.mark.parametrize("budget", [4_000, 10_000, 50_000])
+def test_learn_runs_at_most_five_percent_more_steps_than_asked(budget):
+    model = RKHSActorCritic("RKHSPolicy", TOY, seed=0, n_epochs=1, max_centres=20, grad_centres=10, value_centres=20)
+    model.learn(budget)
+    assert budget <= model.num_timesteps <= 1.05 * budget, model.num_timesteps
+
+
+def test_the_paper_setting_keeps_whole_episodes():
+    model = RKHSActorCritic("RKHSPolicy", TOY, seed=0, **PAPER_SETTINGS)
+    model.learn(1_000)
+    assert model.num_timesteps == 1_000  # five batches of 10 whole 20-step episodes
+    model.learn(1_010)
+    assert model.num_timesteps == 1_200
+
+
+# ---------------------------------------------------------------------------------------- the value function
+def test_value_function_is_the_subset_of_regressors_ridge_solution():
+    rng = np.random.default_rng(0)
+    X = rng.normal(size=(60, 2))
+    y = np.sin(X[:, 0]) + X[:, 1] ** 2 + 3.0
+    kernel = ScalarKernel("rbf", np.array([0.7, 1.1]))
+    value, r2 = fit_value_function(kernel, X, y, n_centres=15, ridge=1e-2, rng=np.random.default_rng(1))
+    centres = value.centres
+    assert centres.shape == (15, 2) and all(any(np.array_equal(c, x) for x in X) for c in centres)
+    # brute force: minimise ‖t − Φθ‖²/N + ridge (wᵀ K_CC w + ‖u‖²) on the standardised targets
+    t = (y - y.mean()) / y.std()
+    phi = np.hstack([kernel(X, centres), standardised_features(X, X.mean(0), X.std(0), 5.0)])
+    penalty = np.zeros((18, 18))
+    penalty[:15, :15] = kernel(centres)
+    penalty[15:, 15:] = np.eye(3)
+    theta = np.linalg.solve(phi.T @ phi / 60 + 1e-2 * penalty, phi.T @ t / 60)
+    np.testing.assert_allclose(value(X), y.mean() + y.std() * phi @ theta, rtol=1e-5, atol=1e-6)
+    assert 0.8 < r2 <= 1.0
+
+
+# ---------------------------------------------------------------------------------------- the natural step
+def test_natural_regression_is_the_inverse_fisher_times_the_gradient():
+    """Brute force over the (p·m) coefficients: F = E[Jᵀ Σ⁻¹ J] with J = ∂μ/∂θ, g = E[Jᵀ Σ⁻¹ w (a − μ)],
+    and the ridge on the Fisher, ridge · R ⊗ Σ⁻¹."""
+    rng = np.random.default_rng(2)
+    n, p, m = 40, 4, 2
+    phi = rng.normal(size=(n, p))
+    penalty = np.cov(rng.normal(size=(p, 8))) + np.eye(p)
+    sigma = np.array([0.3, 1.7])
+    weights, residuals = rng.normal(size=n), rng.normal(size=(n, m))
+    coefficients = NaturalRegression(phi, penalty, 0.05).coefficients(weights, residuals)
+    inv_cov = np.diag(sigma**-2.0)
+    jac = np.einsum("tp,kl->tkpl", phi, np.eye(m)).reshape(n, m, p * m)  # θ = vec(β) row-major: θ[i·m + k] = β_ik
+    fisher = np.einsum("tkp,kl,tlq->pq", jac, inv_cov, jac) / n + 0.05 * np.kron(penalty, inv_cov)
+    gradient = np.einsum("tkp,kl,tl->p", jac, inv_cov, weights[:, None] * residuals) / n
+    np.testing.assert_allclose(coefficients.reshape(-1), np.linalg.solve(fisher, gradient), rtol=1e-8, atol=1e-12)
+
+
+def test_the_kl_step_has_exactly_the_kl_asked_for():
+    rng = np.random.default_rng(3)
+    mean, delta, log_sigma = rng.normal(size=(30, 2)), rng.normal(size=(30, 2)), np.log([0.4, 1.3])
+    eta = kl_step(delta, np.exp(log_sigma), 0.01)
+    assert gaussian_kl(mean, log_sigma, mean + eta * delta, log_sigma) == pytest.approx(0.01, rel=1e-12)
+    assert kl_step(np.zeros((3, 2)), np.ones(2), 0.01) is None
+
+
+def test_gaussian_kl_against_numerical_integration():
+    m1, s1, m2, s2 = 0.3, 0.7, -0.4, 1.6
+    integral, _ = quad(lambda x: norm.pdf(x, m1, s1) * (norm.logpdf(x, m1, s1) - norm.logpdf(x, m2, s2)), -15, 15)
+    assert gaussian_kl(np.array([[m1]]), np.log([s1]), np.array([[m2]]), np.log([s2])) == pytest.approx(
+        integral, rel=1e-8
+    )
+
+
+def test_clipped_weights_drop_the_samples_that_left_the_range_in_their_advantages_direction():
+    ratio = np.array([1.3, 1.3, 0.7, 0.7, 1.1])
+    advantages = np.array([2.0, -2.0, 2.0, -2.0, 1.0])
+    weights, clipped = clipped_weights(ratio, advantages, 0.2)
+    np.testing.assert_array_equal(clipped, [True, False, False, True, False])
+    np.testing.assert_allclose(weights, [0.0, -2.6, 1.4, 0.0, 1.1])
+
+
+def test_a_trust_region_step_moves_the_mean_by_the_natural_step_of_kl_step_kl():
+    """One epoch of the default learner on a batch: the mean at the batch's states moves by η Φ β, with β
+    the natural regression of the normalised advantages and η the KL step, and the KL is step_kl."""
+    model = RKHSActorCritic("RKHSPolicy", TOY, n_steps=80, n_epochs=1, seed=0, sigma_mode="decay", sigma_decay=1.0)
+    model.learn(80)  # a first update: the policy has centres and a linear part
+    (batch,) = collected(model, 1)
+    model._prepare_policy(batch)
+    advantages = np.random.default_rng(4).normal(size=batch.n_steps)
+    obs = batch.observations
+    before = model.policy.mean(obs)
+    state = model._rng.bit_generator.state
+    basis = model._increment_basis(batch)  # the same draw of the new centres as the update's below
+    model._rng.bit_generator.state = state
+    model._trust_region_update(batch, advantages)
+    scaled = (advantages - advantages.mean()) / advantages.std()
+    beta = NaturalRegression(basis.features, basis.penalty, model.grad_ridge).coefficients(
+        scaled, batch.actions - before
+    )
+    delta = basis.features @ beta
+    eta = kl_step(delta, model.policy.sigma, model.step_kl)
+    after = model.policy.mean(obs)
+    if model.policy.n_centres <= model.max_centres:  # not compressed: the step is exact
+        np.testing.assert_allclose(after - before, eta * delta, rtol=1e-7, atol=1e-9)
+    log_sigma = model.policy.log_sigma
+    assert gaussian_kl(before, log_sigma, after, log_sigma) == pytest.approx(model.step_kl, rel=1e-3)
+
+
+def test_the_parametric_controller_takes_trust_region_steps_in_its_weights():
+    model = ParametricActorCritic(
+        "ParametricPolicy", TOY, n_steps=80, n_episodes=None, advantage="gae", step_size="trust_region",
+        gradient="natural", sigma_mode="natural", seed=0, policy_kwargs={"n_centres": 8},
+    )  # fmt: skip
+    model.learn(3 * 80)
+    assert np.any(model.policy.weights != 0) and np.all(np.isfinite(model.policy.weights))
+
+
+# ---------------------------------------------------------------------------------------- compression
+def test_backward_elimination_drops_the_column_brute_force_would():
+    rng = np.random.default_rng(5)
+    G, Y = rng.normal(size=(30, 6)), rng.normal(size=(30, 2))
+    ridge = 1e-3
+    lam = ridge * 30
+
+    def residual(columns):
+        A = G[:, columns]
+        coefs = np.linalg.solve(A.T @ A + lam * np.eye(len(columns)), A.T @ Y)
+        return float(np.sum((Y - A @ coefs) ** 2) + lam * np.sum(coefs**2)), coefs
+
+    result = backward_elimination(G, Y, budget=5, ridge=ridge, rounds=1)
+    costs = [residual([c for c in range(6) if c != j])[0] for j in range(6)]
+    assert list(result.indices) == [c for c in range(6) if c != int(np.argmin(costs))]
+    np.testing.assert_allclose(result.coefs, residual(list(result.indices))[1], rtol=1e-8)
+    # several rounds down to a small budget keep it, and refit exactly on the kept columns
+    small = backward_elimination(G, Y, budget=2, ridge=ridge, rounds=3)
+    assert small.indices.size == 2
+    np.testing.assert_allclose(small.coefs, residual(list(small.indices))[1], rtol=1e-8)
+
+
+# ---------------------------------------------------------------------------------------- the linear part
+def test_refreshing_the_statistics_keeps_the_linear_part_the_same_function():
+    model = RKHSActorCritic("RKHSPolicy", TOY, n_steps=80, seed=0)
+    model.learn(3 * 80)
+    policy = model.policy
+    policy.linear_weights = np.random.default_rng(6).normal(size=policy.linear_weights.shape)
+    states = np.linspace(-1, 1, 9)[:, None]
+    linear_before = policy.linear_features(states) @ policy.linear_weights
+    policy.observe(np.random.default_rng(7).normal(2.0, 3.0, size=(500, 1)))  # states far from the first ones
+    assert policy.statistics_drift() > model.drift_tolerance
+    previous = policy.refresh_statistics()
+    np.testing.assert_allclose(policy.linear_features(states) @ policy.linear_weights, linear_before, rtol=1e-10)
+    assert previous is not None and not np.array_equal(previous.kernel.scalar.bandwidth, policy.bandwidth)
+
+
+def test_the_compatible_kernel_of_the_linear_part():
+    """With a linear part, the compatible features of W are f(s) ⊗ z: their Gram adds (f fᵀ) ∘ (z zᵀ)."""
+    model = RKHSActorCritic("RKHSPolicy", TOY, n_steps=80, seed=0)
+    model.learn(80)
+    (batch,) = collected(model, 1)
+    obs, noise = batch.observations, model.policy.standardized_noise(batch.observations, batch.actions)
+    gram = model._compatible_factors(batch).gram(None, None, model._state_gram(obs))
+    features = model.policy.linear_features(obs)
+    expected = (model._state_gram(obs) + features @ features.T) * (noise @ noise.T)
+    np.testing.assert_allclose(gram, expected, rtol=1e-12)
+
+
+# ---------------------------------------------------------------------------------------- the paper's setting
+#: the Toy curve of the paper's setting, seed 0 (the previous defaults), recorded before the trust
+#: region became the default: deterministic evaluation on 20 episodes (seeds 10000+) at these steps
+PAPER_TOY_CURVE = {
+    0: 1.0315090126174402,
+    3400: 16.81694312925498,
+    10000: 16.832645769708698,
+}
+
+
+def test_the_paper_setting_reproduces_its_toy_curve_number_for_number():
+    callback = CurveCallback(TOY, 200, 20, gamma=0.99, seed=10_000)
+    RKHSActorCritic("RKHSPolicy", TOY, seed=0, **PAPER_SETTINGS).learn(10_000, callback=callback)
+    curve = dict(zip(callback.curve.steps, callback.curve.undiscounted, strict=True))
+    for steps, value in PAPER_TOY_CURVE.items():
+        assert curve[steps] == value, steps
+    assert H_TOY == 20
