@@ -8,9 +8,14 @@ share of the optimum (every training step counted), the final undiscounted and d
 returns, and the training wall seconds.
 
     python benchmarks/toy_defaults.py --seeds 5 --timesteps 10000
+    python benchmarks/toy_defaults.py --seeds 5 --timesteps 10000 --paper-settings   # Algorithm 1's settings
+
+``--paper-settings`` passes ``PAPER_SETTINGS`` (the paper's Algorithm 1 as the class ran it by
+default before the trust region became the default), which reproduces that table number for number.
 """
 
 import argparse
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +24,7 @@ from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import env_grid, run_sweep
 from sb3_rkhs.experiments.configs import default_config_dir
 from sb3_rkhs.experiments.report import read_run
+from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 ENV = "rkhs/Toy-v0"
 
@@ -34,7 +40,8 @@ def main() -> None:
     parser.add_argument("--eval-episodes", type=int, default=20)
     parser.add_argument("--target", type=float, default=0.95, help="fraction of the optimum")
     parser.add_argument("--optimum", type=float, default=COARSE_OPTIMUM, help="the optimum the target is a fraction of")
-    parser.add_argument("--results", type=Path, default=Path("results/benchmarks/toy_defaults"))
+    parser.add_argument("--paper-settings", action="store_true", help="pass PAPER_SETTINGS (Algorithm 1)")
+    parser.add_argument("--results", type=Path, default=None, help="default: results/benchmarks/toy_defaults[_paper]")
     parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: one per core)")
     args = parser.parse_args()
 
@@ -48,11 +55,16 @@ def main() -> None:
         eval_episodes=args.eval_episodes,
         eval_seeding="per_seed",
     )
+    if args.paper_settings:
+        jobs = [replace(job, hyperparams={**job.hyperparams, **PAPER_SETTINGS}) for job in jobs]
+    if args.results is None:
+        args.results = Path("results/benchmarks/toy_defaults" + ("_paper" if args.paper_settings else ""))
     run_sweep(jobs, args.results, workers=args.workers, log=lambda line: None)
     runs = [read_run(job.csv_path(args.results)) for job in jobs]
 
     optimum, threshold, dp = args.optimum, args.target * args.optimum, REFERENCE_OPTIMA[ENV]
-    print(f"{ENV}: RKHSActorCritic defaults, {args.seeds} seeds, {args.timesteps} env steps each")
+    settings = "PAPER_SETTINGS" if args.paper_settings else "defaults"
+    print(f"{ENV}: RKHSActorCritic {settings}, {args.seeds} seeds, {args.timesteps} env steps each")
     print(
         f"optimum {optimum} (fine-grid DP: {dp['undiscounted']} undiscounted, {dp['discounted']} discounted); "
         f"target {threshold:.2f}\n"

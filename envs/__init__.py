@@ -25,8 +25,9 @@ REFERENCE_OPTIMA = {
 }
 
 
-#: The optima that SPEC.md §3 quotes (coarser grids; kept for comparison with the DP figures above).
-SPEC_OPTIMA = {
+#: Optima of coarser value-iteration grids, the reference the Toy target (95% of 16.96) was set
+#: against; kept beside the fine-grid figures above.
+COARSE_OPTIMA = {
     "rkhs/Toy-v0": {"undiscounted": 16.96, "discounted": 15.25},
     "rkhs/MountainCar-v0": {"discounted": 9.4},
     "rkhs/PendulumSwingup-v0": {"undiscounted": 370.0, "discounted": 72.0},
@@ -42,4 +43,4 @@ def register_envs() -> None:
 
 register_envs()
 
-__all__ = ["ENV_SPECS", "REFERENCE_OPTIMA", "SPEC_OPTIMA", "register_envs"]
+__all__ = ["COARSE_OPTIMA", "ENV_SPECS", "REFERENCE_OPTIMA", "register_envs"]

@@ -1,7 +1,7 @@
 """Quadcopter waypoint task: the QRSim Pelican model under a velocity PID, flown to a target point.
 
 The dynamics are the pure functions of :mod:`sb3_rkhs.envs.quadcopter_dynamics`; this module is the
-Gymnasium wrapper (SPEC.md section 3, "Quadcopter").
+Gymnasium wrapper.
 """
 
 from collections.abc import Callable, Mapping, Sequence
@@ -125,7 +125,7 @@ class QuadcopterEnv(gym.Env):
       thrust (N, default 40).
     - `params`: the model and PID constants, a
       :class:`~sb3_rkhs.envs.quadcopter_dynamics.QuadcopterParams` or a mapping of overrides by field name,
-      e.g. `{"mass": 1.7, "kvp": 0.3}` (default: the SPEC's constants).
+      e.g. `{"mass": 1.7, "kvp": 0.3}` (default: that class's Pelican constants).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}

@@ -7,8 +7,8 @@ Gymnasium wrapper is :class:`sb3_rkhs.envs.quadcopter.QuadcopterEnv`; vectorised
 these functions directly.
 
 The model is QRSim's ``pelicanODE.m`` (the airframe together with its onboard attitude controller,
-identified from flight data) with the ``VelocityPID.m`` controller on top, as written out in
-SPEC.md section 3. Wind and turbulence are off.
+identified from flight data) with the ``VelocityPID.m`` controller on top, with the constants
+below. Wind and turbulence are off.
 """
 
 from collections.abc import Mapping
@@ -27,7 +27,7 @@ NOISE_SIZE = 6
 
 @dataclass(frozen=True)
 class QuadcopterParams:
-    """Constants of the Pelican model and of its velocity PID (defaults from SPEC.md section 3).
+    """Constants of the Pelican model and of its velocity PID (the defaults are QRSim's Pelican values).
 
     Plant (``pelicanODE.m``):
 

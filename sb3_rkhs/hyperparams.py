@@ -14,10 +14,10 @@ import optuna
 
 
 def _sample_loop_params(trial: optuna.Trial, centres_name: str) -> dict[str, Any]:
-    """The search space every controller shares: bandwidth scale, σ and its decay, episodes per
-    iteration, the centre budget (suggested as ``centres_name``, returned as ``max_centres``), the
-    step-size mode and the ESS floor of the importance line search (``min_ess_fraction``, which the
-    tuning of the zoo configs found decisive).
+    """The search space of the paper's Algorithm 1 loop, which every comparator shares: bandwidth
+    scale, σ and its decay, episodes per iteration, the centre budget (suggested as
+    ``centres_name``, returned as ``max_centres``), the step-size mode and the ESS floor of the
+    importance line search (``min_ess_fraction``, which the tuning of the paper configs found decisive).
 
     :param trial: the Optuna trial
     :param centres_name: the trial's parameter name of the centre budget
@@ -33,10 +33,11 @@ def _sample_loop_params(trial: optuna.Trial, centres_name: str) -> dict[str, Any
     }
 
 
-def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
-    """Turn raw sampled values into RKHSActorCritic keyword arguments.
+def convert_loop_params(sampled: dict[str, Any]) -> dict[str, Any]:
+    """Turn raw values of the Algorithm 1 space (:func:`_sample_loop_params`, plus ``tolerance``)
+    into keyword arguments of a controller that runs the paper's loop (RKHS1).
 
-    :param sampled: the values named as in :func:`sample_rkhs_ac_params` (``trial.params``)
+    :param sampled: the values named as in :func:`_sample_loop_params` (``trial.params``)
     """
     return {
         "policy_kwargs": {
@@ -52,12 +53,12 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def sample_rkhs_ac_params(
+def sample_loop_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
-    """Sample RKHSActorCritic hyperparameters: bandwidth scale, σ and its decay, episodes per
-    iteration, centre budget and KMP tolerance, the step-size mode and the ESS floor of the importance
-    line search (``min_ess_fraction``).
+    """Sample the Algorithm 1 loop's hyperparameters (RKHS1's search): bandwidth scale, σ and its
+    decay, episodes per iteration, centre budget and KMP tolerance, the step-size mode and the
+    ESS floor of the importance line search.
 
     :param trial: the Optuna trial
     :param n_actions: action dimension (unused; part of rl_zoo3's sampler signature)
@@ -68,19 +69,76 @@ def sample_rkhs_ac_params(
     sampled = _sample_loop_params(trial, "max_centres")
     sampled["tolerance"] = trial.suggest_float("tolerance", 1e-6, 1e-2, log=True)
     trial.set_user_attr("sigma_decay", 1.0 - sampled["one_minus_sigma_decay"])
+    return convert_loop_params(sampled)
+
+
+def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
+    """Turn raw sampled values into RKHSActorCritic keyword arguments (its default trust-region learner).
+
+    :param sampled: the values named as in :func:`sample_rkhs_ac_params` (``trial.params``)
+    """
+    return {
+        "policy_kwargs": {
+            "bandwidth_scale": float(sampled["bandwidth_scale"]),
+            "sigma_init": float(sampled["sigma_init"]),
+        },
+        # the trust-region learner, whatever loop the config entry being tuned runs
+        "n_episodes": None,
+        "advantage": "gae",
+        "step_size": "trust_region",
+        "gradient": "natural",
+        "sigma_mode": "natural",
+        "gamma": 1.0 - float(sampled["one_minus_gamma"]),
+        "gae_lambda": float(sampled["gae_lambda"]),
+        "n_steps": int(sampled["n_steps"]),
+        "n_epochs": int(sampled["n_epochs"]),
+        "step_kl": float(sampled["step_kl"]),
+        "target_kl": float(sampled["target_kl"]),
+        "sigma_lr": float(sampled["sigma_lr"]),
+        "max_centres": int(sampled["max_centres"]),
+    }
+
+
+def sample_rkhs_ac_params(
+    trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
+) -> dict[str, Any]:
+    """Sample the hyperparameters of RKHSActorCritic's trust-region learner: γ, GAE's λ, the batch
+    (env steps per env), the epochs per batch, the KL of each natural step and of the trust
+    region, σ₀ and the step on log σ, the bandwidth scale and the centre budget. The ranges are
+    centred on the constructor's defaults, which were chosen on a continuous-control suite.
+
+    :param trial: the Optuna trial
+    :param n_actions: action dimension (unused; part of rl_zoo3's sampler signature)
+    :param n_envs: number of training envs (unused: a batch is ``n_steps`` steps per env)
+    :param additional_args: rl_zoo3's extra arguments (unused; they concern HER replay buffers)
+    :return: keyword arguments for the constructor
+    """
+    sampled = {
+        "one_minus_gamma": trial.suggest_float("one_minus_gamma", 0.002, 0.1, log=True),
+        "gae_lambda": trial.suggest_categorical("gae_lambda", [0.8, 0.9, 0.95, 0.98, 1.0]),
+        "n_steps": trial.suggest_categorical("n_steps", [128, 256, 512, 1024, 2048]),
+        "n_epochs": trial.suggest_categorical("n_epochs", [5, 10, 20]),
+        "step_kl": trial.suggest_float("step_kl", 1e-3, 2e-2, log=True),
+        "target_kl": trial.suggest_float("target_kl", 5e-3, 0.1, log=True),
+        "sigma_init": trial.suggest_float("sigma_init", 0.1, 2.0, log=True),
+        "sigma_lr": trial.suggest_float("sigma_lr", 0.02, 1.0, log=True),
+        "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
+        "max_centres": trial.suggest_categorical("max_centres", [100, 200, 400, 800]),
+    }
+    trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
     return convert_rkhs_ac_params(sampled)
 
 
 def convert_parametric_params(sampled: dict[str, Any]) -> dict[str, Any]:
     """Turn raw sampled values into ParametricActorCritic (Para, Nat, ParaC) keyword arguments.
 
-    The search space is RKHSActorCritic's with the fixed centre count ``n_centres`` (a policy
-    option, in ``policy_kwargs``) in place of the centre budget ``max_centres`` and no KMP
-    tolerance (the parametric mean is not sparsified).
+    The search space is the Algorithm 1 loop's (:func:`sample_loop_params`) with the fixed centre
+    count ``n_centres`` (a policy option, in ``policy_kwargs``) in place of the centre budget
+    ``max_centres`` and no KMP tolerance (the parametric mean is not sparsified).
 
-    :param sampled: the values named as in :func:`sample_rkhs_ac_params` (``trial.params``)
+    :param sampled: the values named as in :func:`sample_loop_params` (``trial.params``)
     """
-    kwargs = convert_rkhs_ac_params({**sampled, "tolerance": 0.0})
+    kwargs = convert_loop_params({**sampled, "tolerance": 0.0})
     kwargs["policy_kwargs"]["n_centres"] = kwargs.pop("max_centres")
     del kwargs["tolerance"]
     return kwargs
@@ -89,7 +147,7 @@ def convert_parametric_params(sampled: dict[str, Any]) -> dict[str, Any]:
 def sample_parametric_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
-    """Sample Para/Nat/ParaC hyperparameters: the space of :func:`sample_rkhs_ac_params` with
+    """Sample Para/Nat/ParaC hyperparameters: the space of :func:`sample_loop_params` with
     ``n_centres`` for the centre count and no tolerance.
 
     :param trial: the Optuna trial
@@ -111,5 +169,5 @@ SAMPLERS: dict[str, tuple[Callable[..., dict[str, Any]], Callable[[dict[str, Any
     "para": (sample_parametric_params, _convert_parametric_trial),
     "nat": (sample_parametric_params, _convert_parametric_trial),
     "parac": (sample_parametric_params, _convert_parametric_trial),
-    "rkhs1": (sample_rkhs_ac_params, convert_rkhs_ac_params),
+    "rkhs1": (sample_loop_params, convert_loop_params),
 }

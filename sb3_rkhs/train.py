@@ -14,7 +14,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 
 from sb3_rkhs import RKHSActorCritic
-from sb3_rkhs.envs import REFERENCE_OPTIMA, SPEC_OPTIMA
+from sb3_rkhs.envs import COARSE_OPTIMA, REFERENCE_OPTIMA
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -49,9 +49,9 @@ def main(argv: list[str] | None = None) -> None:
     optimum = REFERENCE_OPTIMA.get(args.env, {}).get("undiscounted")
     if optimum is not None:
         line += f"\nOptimum {optimum:.2f} (fine-grid DP, benchmarks/optimum_dp.py): ratio {mean / optimum:.1%}"
-        spec = SPEC_OPTIMA.get(args.env, {}).get("undiscounted")
-        if spec is not None:
-            line += f"; SPEC §3 quotes {spec:.2f}: ratio {mean / spec:.1%}"
+        coarse = COARSE_OPTIMA.get(args.env, {}).get("undiscounted")
+        if coarse is not None:
+            line += f"; a coarser grid's optimum {coarse:.2f}: ratio {mean / coarse:.1%}"
     print(line)
 
 

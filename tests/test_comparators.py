@@ -122,7 +122,7 @@ def test_para_gradient_in_W_matches_finite_differences_of_the_surrogate():
     numeric = finite_difference(lambda W: surrogate(model, batch, weights, {"weights": W}), model.policy.weights.copy())
     assert direction.centres is None
     np.testing.assert_allclose(direction.weights, numeric, rtol=1e-6, atol=1e-8)
-    # and the SPEC's closed form (1/N) Σ_t Â_t φ(s_t) Σ⁻¹(a_t − h(s_t))ᵀ
+    # and the closed form (1/N) Σ_t Â_t φ(s_t) Σ⁻¹(a_t − h(s_t))ᵀ
     phi = model.policy.features(batch.observations)
     np.testing.assert_allclose(
         direction.weights, phi.T @ (weights[:, None] * model.policy.score(batch.observations, batch.actions))
@@ -229,7 +229,7 @@ def test_nat_direction_equals_inverse_brute_force_fisher_times_gradient(adapt_ce
                 fisher += node_weights[i] * node_weights[j] * np.outer(g, g)
     fisher /= obs.shape[0]
     np.testing.assert_allclose(model.fisher_matrix(obs), fisher, rtol=1e-5, atol=1e-6 * np.abs(fisher).max())
-    if not adapt_centres:  # SPEC's form F = E[φφᵀ] ⊗ Σ⁻¹
+    if not adapt_centres:  # the closed form F = E[φφᵀ] ⊗ Σ⁻¹
         phi = policy.features(obs)
         np.testing.assert_allclose(
             fisher, np.kron(phi.T @ phi / obs.shape[0], np.diag(policy.sigma**-2.0)), rtol=1e-5, atol=1e-8

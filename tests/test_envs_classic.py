@@ -1,6 +1,6 @@
 """Tests of the Toy, MountainCar and PendulumSwingup environments.
 
-Expected values are written out by hand from SPEC section 3, never computed with the
+Expected values are written out by hand from the tasks' published equations, never computed with the
 environments' own helper functions.
 """
 
@@ -20,7 +20,7 @@ from sb3_rkhs.envs.pendulum import wrap_angle
 HORIZONS = {"rkhs/Toy-v0": 20, "rkhs/MountainCar-v0": 100, "rkhs/PendulumSwingup-v0": 400}
 ENV_IDS = list(HORIZONS)
 
-# Both checkers recommend a [-1, 1] action box. SPEC section 3 fixes the pendulum's action as the
+# Both checkers recommend a [-1, 1] action box. The task fixes the pendulum's action as the
 # torque u in [-3, 3] (as Gymnasium's own Pendulum keeps its [-2, 2] torque), so for that env
 # alone this advice cannot be followed; every other warning fails the test.
 UNFIXABLE = {"rkhs/PendulumSwingup-v0": ("symmetric and normalized",)}

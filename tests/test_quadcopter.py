@@ -27,7 +27,7 @@ from sb3_rkhs.envs.quadcopter_dynamics import (
     pid_control,
 )
 
-# The constants of SPEC.md section 3, written out again so that the reference formulas below do
+# The Pelican constants, written out again so that the reference formulas below do
 # not depend on the module under test.
 SPEC = dict(
     Kpq0=-3.25060e-4,
@@ -55,7 +55,7 @@ HOVER_CONTROLS = np.array([0.0, 0.0, 0.59, 0.0, 12.0])
 
 
 def reference_derivatives(x, u, noise):
-    """SPEC.md's ODE for one state, in scalar Python."""
+    """The Pelican ODE for one state, in scalar Python."""
     px, py, pz, phi, th, psi, uu, vv, ww, p, q, r, F = (float(a) for a in x)
     pt, rl, thr, ya, vb = (min(max(float(a), lo), hi) * s for a, lo, hi, s in zip(u, U_LOW, U_HIGH, SCALE, strict=True))
     c, s = math.cos, math.sin
@@ -104,7 +104,7 @@ def record_warnings(fn):
 def test_env_checkers_pass_without_warnings(render_mode):
     env = gym.make("rkhs/Quadcopter-v0", render_mode=render_mode)
     messages = record_warnings(lambda: (gym_check_env(env.unwrapped), sb3_check_env(env)))
-    # Both checkers recommend a [-1, 1] action box; SPEC.md fixes the action to a desired velocity
+    # Both checkers recommend a [-1, 1] action box; the task fixes the action to a desired velocity
     # in [-3, 3]^3 m/s, so that recommendation cannot be followed.
     unexpected = [m for m in messages if not re.search(r"symmetric and normalized", m)]
     assert unexpected == []

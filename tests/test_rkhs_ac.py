@@ -17,13 +17,13 @@ def make_model(env=TOY, **kwargs) -> RKHSActorCritic:
 
 
 def test_learns_toy_quickly():
-    """Learning smoke test: the defaults reach 90% of Toy's optimum (16.96) within 4,000 env steps."""
+    """Learning smoke test: the defaults reach 95% of Toy's optimum (16.96) within 10,000 env steps (3 s)."""
     model = RKHSActorCritic("RKHSPolicy", TOY, seed=1)
-    model.learn(4_000)
+    model.learn(10_000)
     eval_env = Monitor(gym.make(TOY))
     eval_env.reset(seed=123)
     mean, _ = evaluate_policy(model, eval_env, n_eval_episodes=20, deterministic=True)
-    assert mean >= 0.9 * 16.96
+    assert mean >= 0.95 * 16.96
 
 
 def test_fixed_and_scheduled_step_sizes_and_sigma_modes():

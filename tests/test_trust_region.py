@@ -3,6 +3,8 @@ batches of env steps that cross episodes, the step budget, the kernel value func
 regression and the KL step, backward elimination, the linear part's statistics, and the paper's
 setting reproducing its Toy curve number for number."""
 
+import copy
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -276,6 +278,31 @@ def test_refreshing_the_statistics_keeps_the_linear_part_the_same_function():
     previous = policy.refresh_statistics()
     np.testing.assert_allclose(policy.linear_features(states) @ policy.linear_weights, linear_before, rtol=1e-10)
     assert previous is not None and not np.array_equal(previous.kernel.scalar.bandwidth, policy.bandwidth)
+
+
+def test_refitting_the_linear_part_at_points_keeps_its_values_where_the_clip_binds():
+    """Given points, the refresh refits W as the least-squares affine fit of the old values at the
+    points, clipped ones included, which fits them better than the exact re-expression."""
+    model = RKHSActorCritic("RKHSPolicy", TOY, n_steps=80, seed=0)
+    model.learn(80)
+    policy = model.policy
+    policy.feature_mean, policy.feature_std = np.array([0.0]), np.array([0.5])
+    policy.linear_weights = np.array([[2.0], [0.5]])
+    points = np.linspace(-4.0, 4.0, 41)[:, None]  # the old z = 2s is clipped beyond |s| = 2.5
+    old = policy.linear_features(points) @ policy.linear_weights
+    assert np.any(np.abs(points / 0.5) > policy.clip_observations)
+    policy.state_statistics.mean, policy.state_statistics.var = np.array([1.0]), np.array([4.0])
+    exact = copy.deepcopy(policy)
+    exact.refresh_statistics()
+    policy.refresh_statistics(points)
+    np.testing.assert_array_equal(policy.feature_std, [2.0])
+    # the least-squares refit is the best affine fit of the old (clipped, piecewise-linear) values
+    features = policy.linear_features(points)
+    best = np.linalg.lstsq(features, old, rcond=None)[0]
+    np.testing.assert_allclose(policy.linear_weights, best, rtol=1e-4, atol=1e-6)
+    lsq_error = np.abs(features @ policy.linear_weights - old).max()
+    exact_error = np.abs(exact.linear_features(points) @ exact.linear_weights - old).max()
+    assert lsq_error < exact_error
 
 
 def test_the_compatible_kernel_of_the_linear_part():

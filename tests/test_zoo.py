@@ -22,19 +22,22 @@ from sb3_rkhs import RKHSActorCritic, RKHSPolicy
 from sb3_rkhs.common import plotting
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.hyperparams import convert_rkhs_ac_params, sample_rkhs_ac_params
+from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = str(ROOT / "zoo_configs" / "rkhs_ac.yml")
 TOY = "rkhs/Toy-v0"
 SAMPLED = {
-    "bandwidth_scale",
+    "one_minus_gamma",
+    "gae_lambda",
+    "n_steps",
+    "n_epochs",
+    "step_kl",
+    "target_kl",
     "sigma_init",
-    "one_minus_sigma_decay",
-    "n_episodes",
+    "sigma_lr",
+    "bandwidth_scale",
     "max_centres",
-    "tolerance",
-    "step_size",
-    "min_ess_fraction",
 }
 
 
@@ -246,10 +249,13 @@ def test_sampled_parameters_build_a_model():
         trial = study.ask()
         params = sample_rkhs_ac_params(trial, n_actions=1, n_envs=1, additional_args={})
         assert params == convert_rkhs_ac_params(trial.params)  # what --trial-id rebuilds from the study
-        model = RKHSActorCritic("RKHSPolicy", TOY, **params)
+        # over a paper-style entry (whole episodes, line search), the sample still sets the trust region
+        model = RKHSActorCritic("RKHSPolicy", TOY, **{**PAPER_SETTINGS, **params})
         assert model.policy.bandwidth_scale == params["policy_kwargs"]["bandwidth_scale"]
-        assert 0.8 <= model.sigma_decay < 1.0 and model.step_size in ("importance", "line_search")
-        assert model.max_centres == params["max_centres"] and model.n_episodes == params["n_episodes"]
+        assert 0.9 <= model.gamma < 1.0 and model.step_size == "trust_region" and model.n_episodes is None
+        assert model.max_centres == params["max_centres"] and model.n_steps == params["n_steps"]
+        model.learn(2 * params["n_steps"])
+        assert model.num_timesteps == 2 * params["n_steps"]
 
 
 def test_register_and_usage_errors(capsys):
@@ -405,7 +411,7 @@ def test_every_controller_has_a_sampler_whose_params_build_it(key):
         assert params == converter(trial.params)
         cls = ALGOS[key]
         model = cls(next(iter(cls.policy_aliases)), TOY, **params)
-        assert model.n_episodes == params["n_episodes"]
+        assert model.n_episodes == params.get("n_episodes") and model.n_steps == params.get("n_steps")
         centres = params.get("n_centres", params.get("max_centres"))
         assert centres in (getattr(model, "n_centres", None), getattr(model, "max_centres", None))
 

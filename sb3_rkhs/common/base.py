@@ -345,12 +345,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
                 f"give either n_steps (env steps per env per batch) or n_episodes (whole episodes per batch), "
                 f"got n_steps={self.n_steps!r} and n_episodes={self.n_episodes!r}"
             )
-        if self.n_steps == "auto":
-            pass
-        elif self.n_steps is not None:
-            check_int("n_steps", self.n_steps, 1)
-        else:
+        if self.n_steps is None:
             check_int("n_episodes", self.n_episodes, 1)
+        elif self.n_steps != "auto":
+            check_int("n_steps", self.n_steps, 1)
         check_choice("advantage", self.advantage, ADVANTAGES)
         check_real("gae_lambda", self.gae_lambda, 0.0, 1.0)
         check_int("value_centres", self.value_centres, 1)

@@ -20,13 +20,17 @@ from gymnasium import spaces
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 
 from sb3_rkhs.common.bandwidth import ExpansionPolicyMixin, StateBandwidthMixin, std_bandwidth
+from sb3_rkhs.common.linalg import solve_psd
 from sb3_rkhs.common.policies import BaseGaussianPolicy
 from sb3_rkhs.common.validation import check_positive
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
 
-#: standard deviations are floored at this fraction of 1 (a constant state dimension standardises to 0)
-STD_FLOOR = 1e-8
+#: standard deviations are floored at this value (in observation units), so that a nearly
+#: constant state dimension neither dominates the kernel nor blows up the linear part's features
+STD_FLOOR = 1e-3
+#: ridge of the least-squares refit of the linear part, per fitting point
+LINEAR_REFIT_RIDGE = 1e-6
 
 
 class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
@@ -45,7 +49,8 @@ class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
     :param linear: add the linear kernel on the standardised states, a global linear feedback Wᵀ f(s)
     :param clip_observations: the linear part's standardised states are clipped to ± this many
         standard deviations
-    :param sigma_init: initial σ as a fraction of each action dimension's half-range
+    :param sigma_init: initial σ as a fraction of each action dimension's half-range (1.0, a broad
+        start that the natural step on log σ narrows; the paper's setting is 0.5)
     :param seed: seed of the generator used by ``predict(deterministic=False)``
     """
 
@@ -59,7 +64,7 @@ class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
         B: np.ndarray | None = None,
         linear: bool = True,
         clip_observations: float = 5.0,
-        sigma_init: float = 0.5,
+        sigma_init: float = 1.0,
         seed: int | None = None,
     ) -> None:
         super().__init__(observation_space, action_space, sigma_init=sigma_init, seed=seed)
@@ -118,7 +123,7 @@ class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
     def _statistics(self) -> tuple[np.ndarray, np.ndarray]:
         """The running mean and standard deviation of the states seen so far."""
         std = np.sqrt(np.maximum(self.state_statistics.var, 0.0))
-        return self.state_statistics.mean.copy(), np.where(std > STD_FLOOR, std, 1.0)
+        return self.state_statistics.mean.copy(), np.maximum(std, STD_FLOOR)
 
     def statistics_drift(self) -> float:
         """How far the running statistics moved from the snapshot in use: the larger of the largest
@@ -130,19 +135,31 @@ class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
             float(np.max(np.abs(mean - self.feature_mean) / self.feature_std)),
         )
 
-    def refresh_statistics(self) -> KernelExpansion | None:
+    def refresh_statistics(self, points: np.ndarray | None = None) -> KernelExpansion | None:
         """Take the running statistics as the snapshot of the linear part and of the ``"std"`` bandwidth.
 
-        The linear part is re-expressed exactly (the same function of the state, up to the clip).
-        A ``"std"`` bandwidth changes the kernel, which changes the function the expansion
-        computes: the expansion as it was (on the old kernel) is returned, for the caller to
-        refit on the new one; otherwise None.
+        The linear part is re-expressed in the new coordinates: by least squares at ``points``
+        (faithful there even where the clip of the standardised states binds, which an exact
+        re-expression is not), or exactly when no points are given (the same function wherever no
+        standardised state is clipped). A ``"std"`` bandwidth changes the kernel, which changes
+        the function the expansion computes: the expansion as it was (on the old kernel) is
+        returned, for the caller to refit on the new one; otherwise None.
+
+        :param points: (P, d) states at which the linear part is refitted, or None
         """
         mean, std = self._statistics()
-        weights, bias = self.linear_weights[:-1], self.linear_weights[-1]
-        new_bias = bias + ((mean - self.feature_mean) / self.feature_std) @ weights
-        self.linear_weights = np.vstack([weights * (std / self.feature_std)[:, None], new_bias])
-        self.feature_mean, self.feature_std = mean, std
+        if points is None:
+            weights, bias = self.linear_weights[:-1], self.linear_weights[-1]
+            new_bias = bias + ((mean - self.feature_mean) / self.feature_std) @ weights
+            self.linear_weights = np.vstack([weights * (std / self.feature_std)[:, None], new_bias])
+            self.feature_mean, self.feature_std = mean, std
+        else:
+            points = np.asarray(points, dtype=np.float64)
+            target = self.linear_features(points) @ self.linear_weights
+            self.feature_mean, self.feature_std = mean, std
+            features = self.linear_features(points)
+            gram = features.T @ features + LINEAR_REFIT_RIDGE * points.shape[0] * np.eye(features.shape[1])
+            self.linear_weights = solve_psd(gram, features.T @ target)
         if self.bandwidth_spec != "std" or self.expansion is None:
             return None
         previous = self.expansion

@@ -37,7 +37,7 @@ PAPER_SETTINGS: dict[str, Any] = {
     "sigma_lr": 0.1,
     "max_centres": 100,
     "tolerance": 1e-4,
-    "policy_kwargs": {"bandwidth": "range", "linear": False},
+    "policy_kwargs": {"bandwidth": "range", "linear": False, "sigma_init": 0.5},
 }
 
 
@@ -361,9 +361,9 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
         """
         policy = self.policy
         assert self._rng is not None
-        previous = (policy.refresh_statistics() if refresh else None) or policy.function
-        points = np.concatenate([previous.centres, batch.observations])
+        points = np.concatenate([policy.function.centres, batch.observations])
         points = points[subsample(points.shape[0], self.kmp_max_points, self._rng)]
+        previous = (policy.refresh_statistics(points) if refresh else None) or policy.function
         kernel = policy.function.kernel
         budget = min(self.max_centres, previous.n_centres)
         if self.compression == "kmp":

@@ -7,7 +7,7 @@
   whose Gram matrix is computed in closed form from kernel evaluations;
 - the functional gradient (1/N) Σ_t Â_t ∇_f log π_f(a_t|s_t), ∇_f log π_f = ψ/τ, has centres
   (s_t, a_t) with weight Â_t/(Nτ) and (s_t, b_j) with weight −Â_t p_j(s_t)/(Nτ) (the exact grid
-  probabilities in place of SPEC's 1/M sample weights); it is evaluated on the visited states × the
+  probabilities in place of the 1/M weights of M sampled actions); it is evaluated on the visited states × the
   action grid and sparsified there by the same KMP as RKHS2's (``fit_expansion`` on the joint space,
   ``grad_max_centres``), and the stepped f is sparsified back to ``max_centres``;
 - steps are in nats: a unit step changes the logits f/τ by at most 1 on the batch's states × grid
