@@ -7,6 +7,11 @@ every kernel block is formed in chunks; without this a batch this size needs N Ã
 Gram matrices (20 GB each). Prints the peak resident memory of the process (the target: under 4 GB).
 
     python benchmarks/memory_bound.py --env Swimmer-v5 --episodes 50 --iterations 2
+    python benchmarks/memory_bound.py --env Swimmer-v5 --episodes 50 --iterations 2 --paper-settings
+
+The first runs the default trust-region learner (GAE from a value function on ``value_centres``
+centres, natural steps in the span of ``max_centres + grad_centres`` centres); the second the
+paper's Algorithm 1 (``PAPER_SETTINGS``: the compatible critic on the batch, the KMP gradient).
 """
 
 import argparse
@@ -16,6 +21,7 @@ import time
 import gymnasium as gym
 
 from sb3_rkhs import RKHSActorCritic
+from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 #: the target of the peak resident set size, in GiB
 TARGET_GIB = 4.0
@@ -26,16 +32,20 @@ def main() -> None:
     parser.add_argument("--env", default="Swimmer-v5")
     parser.add_argument("--episodes", type=int, default=50, help="whole episodes per batch")
     parser.add_argument("--iterations", type=int, default=2)
+    parser.add_argument("--paper-settings", action="store_true", help="the paper's Algorithm 1 (PAPER_SETTINGS)")
     args = parser.parse_args()
 
     horizon = gym.spec(args.env).max_episode_steps
-    model = RKHSActorCritic("RKHSPolicy", args.env, n_episodes=args.episodes, seed=0)
+    settings = {**PAPER_SETTINGS} if args.paper_settings else {}
+    settings["n_episodes"] = args.episodes
+    model = RKHSActorCritic("RKHSPolicy", args.env, seed=0, **settings)
     start = time.perf_counter()
     model.learn(args.iterations * args.episodes * horizon)
     seconds = time.perf_counter() - start
     peak_gib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # ru_maxrss is in KiB on Linux
     print(
-        f"{args.env}: {args.episodes} episodes of up to {horizon} steps per batch, {model._n_iterations} iterations, "
+        f"{args.env} ({'PAPER_SETTINGS' if args.paper_settings else 'defaults'}): "
+        f"{args.episodes} episodes of up to {horizon} steps per batch, {model._n_iterations} iterations, "
         f"{model.num_timesteps} env steps in {seconds:.0f} s; the critic is fitted on {model.critic_max_points} points"
     )
     verdict = "PASS" if peak_gib < TARGET_GIB else "FAIL"

@@ -130,11 +130,37 @@ def test_a_time_limit_is_terminal_when_not_bootstrapped():
     np.testing.assert_array_equal(batch.terminated, [True, False])  # the time limit ends; the cut still bootstraps
 
 
-@pytest.mark.parametrize("budget", [4_000, 10_000, 50_000])
+@pytest.mark.parametrize("budget", [300, 1_000, 4_000, 10_000, 50_000])
 def test_learn_runs_at_most_five_percent_more_steps_than_asked(budget):
     model = RKHSActorCritic("RKHSPolicy", TOY, seed=0, n_epochs=1, max_centres=20, grad_centres=10, value_centres=20)
     model.learn(budget)
     assert budget <= model.num_timesteps <= 1.05 * budget, model.num_timesteps
+
+
+@pytest.mark.parametrize(
+    ("budget", "n_envs", "per_env"),
+    [
+        (300, 1, 150),
+        (10_000, 1, 250),
+        (20_000, 1, 500),
+        (30_000, 1, 750),
+        (50_000, 1, 1021),
+        (100_000, 1, 1021),
+        (100_000, 4, 256),
+        (1_001, 2, 126),
+    ],
+)
+def test_the_auto_batch_evens_out_the_budget(budget, n_envs, per_env):
+    """k = ceil(budget / b) batches of ceil(budget / k) steps, b = min(1024, max(256, budget // 40)):
+    the batches end within k steps (per env) of the budget, never a whole batch beyond it."""
+    model = RKHSActorCritic("RKHSPolicy", make_vec_env(TOY, n_envs=n_envs, seed=0), seed=0)
+    assert model._batch_steps_per_env(budget) == per_env
+    aim = min(1024, max(256, budget // 40))
+    n_batches = -(-budget // (per_env * n_envs))
+    assert n_batches == -(-budget // aim)
+    assert budget <= n_batches * per_env * n_envs < budget + n_batches * n_envs
+    fixed = RKHSActorCritic("RKHSPolicy", TOY, seed=0, n_steps=256)  # an integer n_steps is kept, as in PPO
+    assert fixed._batch_steps_per_env(budget) == 256
 
 
 def test_the_paper_setting_keeps_whole_episodes():

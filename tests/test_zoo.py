@@ -25,7 +25,8 @@ from sb3_rkhs.hyperparams import convert_rkhs_ac_params, sample_rkhs_ac_params
 from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 ROOT = Path(__file__).resolve().parents[1]
-CONFIG = str(ROOT / "zoo_configs" / "rkhs_ac.yml")
+#: the paper entries: whole episodes, so the iteration counts below are exact (10 Toy episodes of 20 steps)
+CONFIG = str(ROOT / "zoo_configs" / "paper" / "rkhs_ac.yml")
 TOY = "rkhs/Toy-v0"
 SAMPLED = {
     "one_minus_gamma",
@@ -199,6 +200,7 @@ def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
         "sigma_init": 1.0,
         "bandwidth": "range",
         "bandwidth_scale": 1.0,
+        "linear": False,
     }  # evaluated from the YAML string
     stdout = zoo(
         "enjoy", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-f", "logs", "--no-render", "-n", "200", cwd=tmp_path

@@ -1,116 +1,81 @@
-# RKHSActorCritic (compatible RKHS actor-critic, Lever & Stafford AISTATS 2015) for rl-baselines3-zoo:
-#   python -m sb3_rkhs.zoo train --algo rkhs_ac --env rkhs/Toy-v0 -conf zoo_configs/rkhs_ac.yml -tb runs/
+# RKHSActorCritic for rl-baselines3-zoo: the default trust-region learner, tuned per task.
+#   python -m sb3_rkhs.zoo train --algo rkhs_ac --env Pendulum-v1 -tb runs/
 #
 # Keys other than n_timesteps, n_envs, env_kwargs, normalize, env_wrapper and callback go to the
-# RKHSActorCritic constructor (see its docstring). policy_kwargs (what the policy is: kernel,
-# bandwidth, B, the initial sigma_init) is a Python expression that the zoo evaluates, e.g.
-# "dict(kernel='rbf', bandwidth='range', sigma_init=0.5)". The zoo converts only its own schedule
-# keys (learning_rate, clip_range, ...); step_size and sigma_schedule take "lin_X" strings
-# themselves (sigma_schedule needs sigma_mode: schedule), e.g.
-#   sigma_mode: schedule
-#   sigma_schedule: lin_0.5
-# -optimize samples bandwidth_scale and sigma_init (in policy_kwargs, which then replaces the
-# entry's), sigma_decay, n_episodes, max_centres, tolerance, step_size and min_ess_fraction
-# (sb3_rkhs/hyperparams.py).
-# Centre budgets and gamma are the paper's; the horizons are set by the envs' registration.
+# RKHSActorCritic constructor (see its docstring and docs/rkhs_ac.md). policy_kwargs (what the
+# policy is: kernel, bandwidth, B, linear, the initial sigma_init) is a Python expression that the
+# zoo evaluates, e.g. "dict(sigma_init=2.0)". An entry that sets nothing but n_timesteps and the
+# policy runs the constructor's defaults. -optimize samples gamma, gae_lambda, n_steps, n_epochs,
+# step_kl, target_kl, sigma_init, sigma_lr, bandwidth_scale and max_centres (sb3_rkhs/hyperparams.py).
+# n_timesteps is the budget the entry was measured at. The paper's Algorithm 1 entries (whole
+# episodes, the compatible critic, the importance-sampled line search) are zoo_configs/paper/.
+#
+# Each entry's "measured:" block is written by
+#   python -m sb3_rkhs.experiments comments --results <a results folder> --set zoo --write
+# from the runs of benchmarks/suite_targets.py (deterministic evaluation on 20 episodes, 1000 on
+# rkhs/MountainCar-v0, the same episodes for every run).
 
-# Measured with `python benchmarks/zoo_targets.py --envs toy,mountaincar --seeds 5` (every env step
-# counted; deterministic evaluation at 20 points per run, on 50 episodes, 1000 on MountainCar;
-# optimum = fine-grid DP of benchmarks/optimum_dp.py).
-
-# Toy, seeds 0-4, 10k steps: final returns 16.80, 16.84, 16.82, 16.87, 16.85 (mean 16.83, median
-# 16.84 = 99.6% of 16.90), discounted 15.14; median steps to 95% of the optimum 3600 (target <= 10k: PASS).
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
-  max_centres: 20
-  gamma: 0.99
-  n_episodes: 10
-  step_size: 'importance'
-  sigma_decay: 0.93
-  policy_kwargs: "dict(sigma_init=0.5)"
 
-# MountainCar, seeds 0-4, 200k env steps, deterministic evaluation on 1000 episodes every 10k steps
-# (python benchmarks/zoo_targets.py --envs mountaincar --seeds 5): final returns 18.41, 18.61, 19.15,
-# 18.91, 19.16 (mean 18.85, median 18.91 = 91% of the DP optimum 20.71; discounted 8.32; the DP's greedy policy
-# scores 20.35 on the same 1000 episodes); steps to 90% (18.64) per seed 90k, 80k, 40k, 200k, 130k
-# (median 90k): target PASS; best per seed 18.9-19.4. About 45 s per run. Median curve: 6.9 at 20k,
-# 12.8 at 30k, 16.4 at 50k, 18.1 at 70k, 18.7 at 90k, 19.2 at 110k, 19.1 at 160k, 18.9 at 200k. Earlier measurements on 50 evaluation episodes
-# read 85% for the same config: one episode's return has a standard deviation of about 13, and the
-# 50 episodes of seeds 10000-10049 are hard ones (the DP policy scores 18.9 on them). 4-seed probes
-# (30 evaluation episodes, so only their ranking is meaningful): 10 episodes per iteration with an
-# ESS floor of 0.3 gave curves that peaked then fell (17.6 -> 7.9); floors 0.6 / 0.8 were worse than
-# 0.45; σ decay 0.98 or 0.97, bandwidth_scale 0.5 / 0.7 / 1.5 and 100 centres were no better.
+# The paper's setting: with batches of env steps and GAE the finite 100-step horizon and the noisy
+# returns (one episode's return has a standard deviation near 13) kept the trust-region learner
+# at 1-17 (of an optimum of 20.71) at 100k steps over the settings tried: batches of 400-2000
+# steps, gamma 0.97-1, lambda 0.95-1, sigma_init 1-2 with learned, scheduled or fixed sigma,
+# with and without the linear part, step KL 0.005-0.02. Whole episodes of 20, the
+# importance-sampled line search with an ESS floor of 0.45, and sigma decayed per iteration learn it.
 rkhs/MountainCar-v0:
-  n_timesteps: 200000
-  policy: 'RKHSPolicy'
-  max_centres: 50
-  gamma: 0.99
-  n_episodes: 20    # 10 episodes per iteration gave noisy gradients and curves that peaked then fell
-  step_size: 'importance'
-  min_ess_fraction: 0.45  # the IS line search may not rely on fewer than 9 of the 20 episodes
-  sigma_decay: 0.99
-  tolerance: 0.0    # always use the whole budget of 50 centres
-  bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
-  # sigma_init 2.0: 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
-  policy_kwargs: "dict(sigma_init=2.0)"
-
-# PendulumSwingup, seeds 0-4, 1M env steps, deterministic evaluation on 50 episodes every 52k steps
-# (python benchmarks/zoo_targets.py --envs pendulum --seeds 5): final discounted returns 64.3, 63.8,
-# 63.1, 58.4, 64.8 (mean 62.90, median 63.81 = 89% of the DP optimum 71.7; undiscounted mean 354.1,
-# median 355.5 = 96% of 368.8): target (>= 60 discounted) PASS. 370-550 s per run. Median discounted curve: 26.7 at 52k,
-# 41.5 at 208k, 54.0 at 416k, 59.1 at 520k, 61.9 at 728k, 63.8 at 1M (still rising slowly).
-# Single-seed probes (seed 0, 10 evaluation episodes): the default tolerance (1e-4, 14-16 centres
-# used) with ESS floor 0.3 peaked at 52.0 at 400k and fell to 31.2; tolerance 0 with floor 0.6
-# reached 58.6, floor 0.45 64.6; σ decay 0.985 plateaued at 52.2, 0.98 at 45.
-rkhs/PendulumSwingup-v0:
-  n_timesteps: 1000000
-  policy: 'RKHSPolicy'
-  max_centres: 100
-  gamma: 0.99
-  n_episodes: 10
-  step_size: 'importance'
-  min_ess_fraction: 0.45
-  sigma_decay: 0.99  # 0.985 plateaued at 52 discounted on seed 0; 0.98 at 45
-  tolerance: 0.0    # use all 100 centres (the default tolerance 1e-4 kept only 14-16)
-  # sigma_init 1.0: one half-range (3 N m)
-  policy_kwargs: "dict(sigma_init=1.0)"
-
-# Quadcopter race, seeds 0-4, 30k env steps, deterministic evaluation on 10 episodes every 3k steps
-# (python benchmarks/zoo_targets.py --envs quadcopter --seeds 5 --quadcopter-steps 30000
-# --eval-episodes 10 --evals 10): final returns 36.69, 35.69, 35.40, 36.41, 35.52 (mean 35.94,
-# discounted 26.43; about 50 s each); PPO (SB3 defaults) 28.01, 30.56, 29.08, 25.65, 29.11 (mean
-# 28.48, about 75 s); SAC (SB3 defaults) 6.30, 7.50, 32.46, 6.37, 7.35 (mean 12.00, about 670 s):
-# PASS. The optimum is not known (an episode's return is at most 50). The curves rise at every
-# evaluation after 9k steps (seed 0: 12.3 at 3k, 29.1 at 9k, 36.7 at 30k).
-rkhs/Quadcopter-v0:
-  n_timesteps: 30000  # the race's budget (SAC takes about 12 minutes per run here)
-  policy: 'RKHSPolicy'
-  max_centres: 100
-  gamma: 0.99
-  n_episodes: 10
-  step_size: 'importance'
-  min_ess_fraction: 0.6
-  sigma_decay: 0.97
-  tolerance: 0.0
-  # Per-dimension bandwidths in the state's units (px, py, pz m; φ, θ, ψ rad; u, v, w m/s; p, q, r
-  # rad/s; F N): the kernel resolves position at 1 m and velocity at 2 m/s and is nearly flat in
-  # attitude, rates and thrust. "range" (10 m in position) could not tell the start from the
-  # target: 3 seeds at 30k steps ended at 19.3 mean with bandwidth_scale 3, against 35.9 with these.
-  policy_kwargs: "dict(sigma_init=0.5, bandwidth=[1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 30.0])"
-
-# A standard Gymnasium task (horizon 200), to show that any Box-action env works. Measured on one
-# seed only (seed 0, 10 evaluation episodes every 20k steps): -1071.7 at the start, -232.7 at 40k,
-# -136.3 at 100k, -137.0 at 200k (110 s). The constructor defaults (σ decay 0.93, tolerance 1e-4:
-# 34 centres) stalled at -850 after 200k steps.
-Pendulum-v1:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
-  max_centres: 100
-  gamma: 0.99
-  n_episodes: 10
+  n_steps: null      # whole episodes (n_episodes), the paper's batches
+  n_episodes: 20
+  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
   step_size: 'importance'
+  gradient: vanilla
   min_ess_fraction: 0.45
-  sigma_decay: 0.98
+  sigma_mode: decay
+  sigma_decay: 0.99
+  max_centres: 50
   tolerance: 0.0
-  policy_kwargs: "dict(sigma_init=1.0, bandwidth='range', bandwidth_scale=1.0)"
+  bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
+  policy_kwargs: "dict(sigma_init=2.0, bandwidth='range', linear=False)"
+
+rkhs/PendulumSwingup-v0:
+  n_timesteps: 30000
+  policy: 'RKHSPolicy'
+
+rkhs/Quadcopter-v0:
+  n_timesteps: 30000
+  policy: 'RKHSPolicy'
+
+# Searched at 20k steps on seeds 0-2: gamma 0.9 and 0.95, batches of 500 and 1000 steps, step KL
+# 0.005-0.02, trust region 0.02 and 0.05 (24 settings). Batches of whole episodes (1000 steps, 5
+# episodes) were better than batches that cut them (with gamma 0.9: -139 median against -215
+# for 500 steps and -283 for 1024), the cut segments bootstrapped by a value function still poor
+# at this budget; gamma 0.95 with step KL 0.01 was the most even (-133, -132, -124).
+Pendulum-v1:
+  n_timesteps: 20000
+  policy: 'RKHSPolicy'
+  gamma: 0.95
+  n_steps: 1000
+  step_kl: 0.01
+
+# A broad start (sigma_init 2 action half-ranges) reaches the goal on every seed tried; the
+# natural step on log sigma then narrows it.
+MountainCarContinuous-v0:
+  n_timesteps: 20000
+  policy: 'RKHSPolicy'
+  policy_kwargs: "dict(sigma_init=2.0)"
+
+InvertedDoublePendulum-v5:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+
+Swimmer-v5:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+
+Reacher-v5:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'

@@ -62,7 +62,8 @@ SelfBaseKernelActorCritic = TypeVar("SelfBaseKernelActorCritic", bound="BaseKern
 STEP_SIZE_MODES = ("trust_region", "importance", "line_search")
 ADVANTAGES = ("gae", "returns")
 
-#: ``n_steps="auto"``: batches of min(AUTO_BATCH_MAX, max(AUTO_BATCH_MIN, budget // AUTO_UPDATES)) env steps
+#: ``n_steps="auto"``: about min(AUTO_BATCH_MAX, max(AUTO_BATCH_MIN, budget // AUTO_UPDATES)) env steps per
+#: batch, evened out so that the batches fill the budget
 AUTO_BATCH_MAX = 1024
 AUTO_BATCH_MIN = 256
 AUTO_UPDATES = 40
@@ -122,8 +123,8 @@ class BaseKernelActorCritic(BaseAlgorithm):
     :param gamma: discount factor γ in (0, 1]
     :param n_steps: env steps per env per iteration, as PPO collects them: episodes cross batch
         boundaries, and a cut episode is bootstrapped with V; ``"auto"``: batches of
-        min(1024, max(256, budget // 40)) steps over all envs, for a learn() call of ``budget``
-        steps, unless ``n_episodes`` is given (None: batches of whole episodes)
+        about min(1024, max(256, budget // 40)) steps over all envs for a learn() call of ``budget``
+        steps, evened out to fill the budget, unless ``n_episodes`` is given (None: batches of whole episodes)
     :param n_episodes: whole episodes collected per iteration, rounded up to a multiple of the number
         of envs (the paper's batches; None when ``n_steps`` is given)
     :param advantage: ``"gae"`` (GAE(λ) from a kernel value function fitted on its own, see
@@ -1082,9 +1083,12 @@ class BaseKernelActorCritic(BaseAlgorithm):
     def _batch_steps_per_env(self, budget: int) -> int:
         """Env steps per env of each batch of a learn() call with ``budget`` steps (``n_steps`` mode).
 
-        ``n_steps="auto"`` gives batches of min(1024, max(256, budget // 40)) steps over all envs,
-        so that a short run still makes about 40 updates: 1024-step batches suit budgets from
-        about 41k steps on (on a 10k-step run they would allow only 10 updates).
+        ``n_steps="auto"`` aims at batches of b = min(1024, max(256, budget // 40)) steps over all
+        envs, so that a short run still makes about 40 updates (1024-step batches suit budgets
+        from about 41k steps on; on a 10k-step run they would allow only 10 updates), then evens
+        them out: k = ⌈budget / b⌉ batches of ⌈budget / k⌉ steps, so that learn() ends within k
+        steps of the budget (a fixed b could overshoot by almost a whole batch: 512 steps for a
+        budget of 300). An integer ``n_steps`` is taken as it is, as in SB3's PPO.
 
         :param budget: env steps this learn() call trains for
         """
@@ -1092,8 +1096,10 @@ class BaseKernelActorCritic(BaseAlgorithm):
             return 0
         n_envs = self.env.num_envs
         if self.n_steps == "auto":
-            total = min(AUTO_BATCH_MAX, max(AUTO_BATCH_MIN, budget // AUTO_UPDATES))
-            return max(1, -(-total // n_envs))
+            budget = max(1, budget)
+            aim = min(AUTO_BATCH_MAX, max(AUTO_BATCH_MIN, budget // AUTO_UPDATES))
+            n_batches = -(-budget // aim)
+            return max(1, -(-budget // (n_batches * n_envs)))
         return int(self.n_steps)
 
     def dump_logs(self, iteration: int = 0) -> None:

@@ -88,8 +88,9 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
     :param env: the environment (Box observations and a bounded Box action space)
     :param gamma: discount factor γ in (0, 1]
     :param n_steps: env steps per env per batch, as PPO collects them (episodes cross batches, a cut
-        one is bootstrapped with V); ``"auto"``: min(1024, max(256, budget // 40)) steps per batch
-        over all envs for a learn() call of ``budget`` steps, unless ``n_episodes`` is given; None:
+        one is bootstrapped with V); ``"auto"``: batches of about
+        min(1024, max(256, budget // 40)) steps over all envs for a learn() call of ``budget``
+        steps, evened out to fill the budget, unless ``n_episodes`` is given; None:
         batches of n_episodes whole episodes
     :param n_episodes: whole episodes collected per iteration (rounded up to a multiple of the number of envs)
     :param advantage: ``"gae"`` (GAE(λ) from a kernel value function fitted on its own) or

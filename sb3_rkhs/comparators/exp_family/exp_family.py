@@ -55,8 +55,9 @@ class ExpFamilyRKHSActorCritic(KernelSparsification, BaseKernelActorCritic):
     :param env: the environment (Box observations and a bounded Box action space)
     :param gamma: discount factor γ in (0, 1]
     :param n_steps: env steps per env per batch, as PPO collects them (episodes cross batches, a cut
-        one is bootstrapped with V); ``"auto"``: min(1024, max(256, budget // 40)) steps per batch
-        over all envs for a learn() call of ``budget`` steps; None: batches of n_episodes whole episodes
+        one is bootstrapped with V); ``"auto"``: batches of about
+        min(1024, max(256, budget // 40)) steps over all envs for a learn() call of ``budget``
+        steps, evened out to fill the budget; None: batches of n_episodes whole episodes
     :param n_episodes: whole episodes collected per iteration
     :param advantage: ``"gae"`` (GAE(λ) from a kernel value function fitted on its own) or
         ``"returns"`` (the paper's returns-to-go, regressed jointly by the kernel baseline and the
