@@ -15,6 +15,8 @@
 # from the runs of benchmarks/suite_targets.py (deterministic evaluation on 20 episodes, 1000 on
 # rkhs/MountainCar-v0, the same episodes for every run).
 
+# The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
+# docs/results.md): 16.5, 16.3, 16.7 at 10k steps on seeds 0-2 (97% of the optimum 16.96).
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
@@ -25,6 +27,10 @@ rkhs/Toy-v0:
 # steps, gamma 0.97-1, lambda 0.95-1, sigma_init 1-2 with learned, scheduled or fixed sigma,
 # with and without the linear part, step KL 0.005-0.02. Whole episodes of 20, the
 # importance-sampled line search with an ESS floor of 0.45, and sigma decayed per iteration learn it.
+# rkhs/MountainCar-v0 measured (results/suite/zoo/mountaincar_100k/mountaincar/rkhs_ac): seeds 0-2;
+# 100k env steps, deterministic evaluation on 1000 episodes every 10k steps: final returns 18.99,
+# 19.27, 19.14 (mean 19.13, median 19.14 = 92% of the DP optimum 20.71; discounted 8.36). Median
+# curve: 5.3 at 10k, 12.8 at 30k, 17.7 at 50k, 17.8 at 60k, 18.8 at 80k, 19.1 at 100k.
 rkhs/MountainCar-v0:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
@@ -41,10 +47,24 @@ rkhs/MountainCar-v0:
   bootstrap_truncated: false  # the 100-step horizon is the task's end, not a time limit to see past
   policy_kwargs: "dict(sigma_init=2.0, bandwidth='range', linear=False)"
 
+# Searched at 30k steps on seeds 0-2 from the defaults (median 306): batches of 400, 800 and 1200
+# steps, 20 epochs, step KL 0.01 with trust region 0.05, sigma_lr 0.5, gamma 0.95 and 0.97, lambda
+# 0.9, and their pairs (13 settings). gamma 0.97 alone was the most even (357, 358, 353): the
+# 400-step episode is long against the 100-step horizon of gamma 0.99, whose value function is
+# still poor at this budget.
+# rkhs/PendulumSwingup-v0 measured (results/suite/zoo/pendulum_30k/pendulum/rkhs_ac): seeds 0-2; 30k
+# env steps, deterministic evaluation on 20 episodes every 3k steps: final returns 356.56, 357.82,
+# 353.35 (mean 355.91, median 356.56 = 97% of the DP optimum 368.8; discounted 65.84). Median curve:
+# 152.8 at 3k, 209.0 at 9k, 268.2 at 15k, 281.7 at 18k, 335.4 at 24k, 356.6 at 30k.
 rkhs/PendulumSwingup-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
+  gamma: 0.97
 
+# rkhs/Quadcopter-v0 measured (results/suite/zoo/quadcopter_30k/quadcopter/rkhs_ac): seeds 0-2; 30k
+# env steps, deterministic evaluation on 20 episodes every 3k steps: final returns 38.17, 37.49,
+# 38.95 (mean 38.20, median 38.17; discounted 28.48). Median curve: 20.0 at 3k, 27.8 at 9k, 34.3 at
+# 15k, 35.1 at 18k, 37.4 at 24k, 38.2 at 30k.
 rkhs/Quadcopter-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
@@ -54,6 +74,10 @@ rkhs/Quadcopter-v0:
 # episodes) were better than batches that cut them (with gamma 0.9: -139 median against -215
 # for 500 steps and -283 for 1024), the cut segments bootstrapped by a value function still poor
 # at this budget; gamma 0.95 with step KL 0.01 was the most even (-133, -132, -124).
+# Pendulum-v1 measured (results/suite/zoo/Pendulum-v1_20k/Pendulum-v1/rkhs_ac): seeds 0-2; 20k env
+# steps, deterministic evaluation on 20 episodes every 2k steps: final returns -132.88, -132.32,
+# -123.95 (mean -129.72, median -132.32; discounted -109.53). Median curve: -1008.6 at 2k, -440.2 at
+# 6k, -134.1 at 10k, -133.3 at 12k, -132.5 at 16k, -132.3 at 20k.
 Pendulum-v1:
   n_timesteps: 20000
   policy: 'RKHSPolicy'
@@ -63,19 +87,33 @@ Pendulum-v1:
 
 # A broad start (sigma_init 2 action half-ranges) reaches the goal on every seed tried; the
 # natural step on log sigma then narrows it.
+# MountainCarContinuous-v0 measured
+# (results/suite/zoo/MountainCarContinuous-v0_20k/MountainCarContinuous-v0/rkhs_ac): seeds 0-2; 20k
+# env steps, deterministic evaluation on 20 episodes every 2k steps: final returns 93.85, 93.62,
+# 93.55 (mean 93.68, median 93.62; discounted 46.10). Median curve: -3.8 at 2k, 92.9 at 6k, 91.8 at
+# 10k, 93.5 at 12k, 93.5 at 16k, 93.6 at 20k.
 MountainCarContinuous-v0:
   n_timesteps: 20000
   policy: 'RKHSPolicy'
   policy_kwargs: "dict(sigma_init=2.0)"
 
+# InvertedDoublePendulum-v5 measured
+# (results/suite/zoo/InvertedDoublePendulum-v5_100k/InvertedDoublePendulum-v5/rkhs_ac): seeds 0-2;
+# 100k env steps, deterministic evaluation on 20 episodes every 10k steps: final returns 9350.32,
+# 8912.25, 9359.70 (mean 9207.42, median 9350.32; discounted 934.83). Median curve: 212.1 at 10k,
+# 573.9 at 30k, 2386.5 at 51k, 9344.0 at 61k, 9359.5 at 81k, 9350.3 at 100k.
 InvertedDoublePendulum-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
+# The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
+# docs/results.md): 42.5, 32.8, 64.9 at 100k steps on seeds 0-2.
 Swimmer-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
+# The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
+# docs/results.md): -6.1, -6.1, -6.1 at 100k steps on seeds 0-2.
 Reacher-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
