@@ -1,13 +1,15 @@
-"""The compatible actor-critic loop (paper Algorithm 1), written once for every kernel controller.
+"""The kernel actor-critic loop, written once for every kernel controller.
 
 :class:`BaseKernelActorCritic` is a Stable-Baselines3 ``BaseAlgorithm`` with a non-parametric
-policy. It knows nothing of the policy's form: one iteration collects whole episodes, computes
-returns-to-go, fits the baseline and the compatible critic on the Gram matrix the representation
-gives, asks the representation for the policy-gradient direction, picks a step size (on the
-grid, by importance sampling on the batch, by fresh rollouts, or fixed), and lets the
-representation apply the step and update its exploration. The representation hooks are the
-abstract methods below; :class:`~sb3_rkhs.common.gaussian.GaussianKernelActorCritic` implements
-the ones every Gaussian policy N(c + h(s), diag σ²) shares.
+policy. It knows nothing of the policy's form: one iteration collects a batch (whole episodes, or
+a fixed number of env steps that cross episode boundaries), computes returns-to-go or GAE(λ)
+advantages, fits the critic on the Gram matrix the representation gives, asks the representation
+for the policy-gradient direction, and picks a step: on the paper's grid, by importance sampling
+on the batch, by fresh rollouts, fixed, or (for Gaussian policies) natural steps in a KL trust
+region. The representation then applies the step and updates its exploration. The
+representation hooks are the abstract methods below;
+:class:`~sb3_rkhs.common.gaussian.GaussianKernelActorCritic` implements the ones every Gaussian
+policy N(c + h(s), diag σ²) shares.
 
 Like SB3's ``OnPolicyAlgorithm``, :meth:`BaseKernelActorCritic.learn` alternates
 :meth:`~BaseKernelActorCritic.collect_rollouts` (env steps) and :meth:`~BaseKernelActorCritic.train`

@@ -2,9 +2,12 @@
 
 Every Gaussian controller (the RKHS mean of RKHSActorCritic, the kernel networks of Para, Nat and
 ParaC) shares how the compatible critic, the gradient coefficients, the step unit, the
-importance-sampling log-ratios and the σ update follow from the Gaussian form; a subclass says
-only how h is represented and moved (:meth:`~GaussianKernelActorCritic._gradient_direction`,
-``_direction_values``, ``_stepped_policy``, ``_apply_step``).
+importance-sampling log-ratios and the σ update follow from the Gaussian form, and the trust-region
+step rule: the natural regression of the clipped surrogate's gradient (:class:`NaturalRegression`),
+the KL step length (:func:`kl_step`), PPO's clipping (:func:`clipped_weights`) and the Gaussian KL
+(:func:`gaussian_kl`). A subclass says only how h is represented and moved
+(:meth:`~GaussianKernelActorCritic._gradient_direction`, ``_direction_values``, ``_stepped_policy``,
+``_apply_step``).
 """
 
 from abc import abstractmethod

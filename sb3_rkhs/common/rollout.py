@@ -1,4 +1,4 @@
-"""Batches of episodes, discounted returns-to-go and GAE(λ) advantages, shared by every controller's loop.
+"""Batches of episodes or env steps, discounted returns-to-go and GAE(λ) advantages, shared by every controller's loop.
 
 A batch holds whole episodes, or the segments of episodes that a fixed number of env steps
 covers (an episode cut by the batch's end continues in the next batch), stored flat in
