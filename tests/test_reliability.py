@@ -375,6 +375,38 @@ def test_a_critic_too_large_for_the_machine_is_refused_before_any_allocation():
         RKHSActorCritic("RKHSPolicy", TOY, critic_max_points=10_000_000)
 
 
+def test_a_batch_too_large_for_the_machine_is_refused_before_its_value_and_basis_arrays(monkeypatch):
+    """The value function's features (N × M) and the trust region's basis (N × p) grow with the batch:
+    on a machine too small for them, learn() raises a ValueError naming the setting before any of
+    them is formed (here an 8 MiB machine, so that a 2000-step batch is enough to exceed it)."""
+    from sb3_rkhs.common import validation
+
+    monkeypatch.setattr(validation, "physical_memory", lambda: 8 * 2**20)
+    formed = []
+    original = ScalarKernel.__call__
+
+    def recording(self, x, y=None):
+        out = original(self, x, y)
+        if out.size * 8 > 2**20:  # a kernel block over 1 MiB
+            formed.append(out.shape)
+        return out
+
+    monkeypatch.setattr(ScalarKernel, "__call__", recording)
+    common = dict(seed=0, n_steps=2000, critic_max_points=100)
+    # V on 2000 centres: 2 arrays of 2000 × (2000 + 1 + 1) floats, 61 MiB
+    model = RKHSActorCritic("RKHSPolicy", TOY, value_centres=5000, **common)
+    with pytest.raises(ValueError, match=r"value_centres=5000 would need about 0\.1 GiB .* 2000 × 2002, more than"):
+        model.learn(2000)
+    # V on 20 centres fits (0.7 MiB); the basis of 1000 batch states and the linear part does not (46 MiB)
+    model = RKHSActorCritic("RKHSPolicy", TOY, value_centres=20, grad_centres=1000, **common)
+    with pytest.raises(ValueError, match=r"max_centres \+ grad_centres=1002 would need .* 2000 × 1002, more than"):
+        model.learn(2000)
+    assert formed == []  # refused before the arrays were formed
+    # the same settings on the real machine train
+    monkeypatch.undo()
+    RKHSActorCritic("RKHSPolicy", TOY, value_centres=20, grad_centres=1000, **common).learn(2000)
+
+
 def test_evaluating_a_large_expansion_in_chunks_equals_one_piece(monkeypatch):
     import sb3_rkhs.expansion as expansion_module
     import sb3_rkhs.kernels as kernels_module

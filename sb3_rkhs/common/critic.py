@@ -22,6 +22,7 @@ from scipy.linalg import LinAlgError, cho_factor, cho_solve
 
 from sb3_rkhs.common.constants import SCALE_EPS
 from sb3_rkhs.common.linalg import JITTER_RETRIES, solve_psd
+from sb3_rkhs.common.validation import check_memory
 from sb3_rkhs.kernels import ScalarKernel, row_chunks
 from sb3_rkhs.matching_pursuit import matching_pursuit
 
@@ -31,6 +32,9 @@ BASELINES = ("kernel", "constant", "none")
 
 
 CRITIC_METHODS = ("ridge", "kmp")
+
+#: (N, M + d + 1) arrays the value function's fit holds at once: Φ and the kernel block it is built from
+VALUE_ARRAYS = 2
 
 
 def compatible_gram(
@@ -233,6 +237,8 @@ def fit_value_function(
     """
     targets = np.asarray(targets, dtype=float)
     n = observations.shape[0]
+    # Φ, the kernel block it is built from, and the normal equations: check before allocating them
+    check_memory("value_centres", n_centres, VALUE_ARRAYS, n, min(n, n_centres) + observations.shape[1] + 1)
     mean, std = float(targets.mean()), float(targets.std())
     scale = std if std > SCALE_EPS else 1.0
     y = (targets - mean) / scale

@@ -99,19 +99,21 @@ def physical_memory() -> int | None:
         return None
 
 
-def check_memory(name: str, rows: int, n_matrices: int, cols: int) -> None:
+def check_memory(name: str, value: int, n_matrices: int, rows: int, cols: int | None = None) -> None:
     """A ValueError, before anything is allocated, if ``n_matrices`` float64 arrays of ``rows × cols``
     would not fit in the machine's physical memory (a setting that would otherwise end in the OOM killer).
 
     :param name: the setting that sizes the arrays
-    :param rows: rows of each array
+    :param value: its value
     :param n_matrices: arrays held at once
-    :param cols: columns of each array
+    :param rows: rows of each array
+    :param cols: columns of each array (default: ``rows``)
     """
+    cols = rows if cols is None else cols
     needed = 8 * n_matrices * int(rows) * int(cols)
     available = physical_memory()
     if available is not None and needed > available:
         raise ValueError(
-            f"{name}={rows} would need about {needed / 2**30:.1f} GiB for {n_matrices} float64 arrays of "
+            f"{name}={value} would need about {needed / 2**30:.1f} GiB for {n_matrices} float64 arrays of "
             f"{rows} × {cols}, more than this machine's {available / 2**30:.1f} GiB: lower it"
         )

@@ -13,13 +13,17 @@ from sb3_rkhs.common import plotting
 from sb3_rkhs.common.gaussian import GaussianKernelActorCritic, IncrementBasis
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.sparsification import KernelSparsification
-from sb3_rkhs.common.validation import check_choice, check_int, check_positive, check_real
+from sb3_rkhs.common.validation import check_choice, check_int, check_memory, check_positive, check_real
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.matching_pursuit import backward_elimination, subsample
 from sb3_rkhs.rkhs_ac.policies import RKHSPolicy
 
 #: how the trust region brings the expansion back to ``max_centres`` centres
 COMPRESSIONS = ("backward", "kmp")
+
+#: (N, p) arrays a trust-region batch holds at once in its basis of p functions: the features Φ, the
+#: kernel block they are built from, and the per-step regression targets
+BASIS_ARRAYS = 3
 
 #: the paper's Algorithm 1 as this class ran it before the trust region became the default: whole
 #: episodes, returns-to-go regressed jointly by the kernel baseline and the compatible critic, the
@@ -387,6 +391,8 @@ class RKHSActorCritic(KernelSparsification, GaussianKernelActorCritic):
             [self.policy.function.centres, obs[subsample(obs.shape[0], self.grad_centres, self._rng)]]
         )
         kernel = self.policy.function.kernel
+        width = centres.shape[0] + (self.policy.linear_features(obs[:1]).shape[1] if self.policy.linear else 0)
+        check_memory("max_centres + grad_centres", width, BASIS_ARRAYS, obs.shape[0], width)
         features, penalty = kernel(obs, centres), kernel(centres)
         if self.policy.linear:
             linear = self.policy.linear_features(obs)
