@@ -25,7 +25,11 @@ rkhs/Toy-v0:
 # returns (one episode's return has a standard deviation near 13) kept the trust-region learner
 # at 1-17 (of an optimum of 20.71) at 100k steps over the settings tried: batches of 400-2000
 # steps, gamma 0.97-1, lambda 0.95-1, sigma_init 1-2 with learned, scheduled or fixed sigma,
-# with and without the linear part, step KL 0.005-0.02. Whole episodes of 20, the
+# with and without the linear part, step KL 0.005-0.02. An Optuna search of the trust-region space
+# (-optimize, 24 TPE trials of 100k steps, 12 pruned, 200 evaluation episodes each: gamma
+# 0.93-0.997, lambda 0.8-1, batches of 128-2048 steps, 5-20 epochs, step KL 0.001-0.014, trust
+# region 0.005-0.08, sigma_init 0.2-2, sigma_lr 0.02-0.96, bandwidth scale 0.26-3.8, 100-800
+# centres; bootstrap_truncated false) found at best 16.3. Whole episodes of 20, the
 # importance-sampled line search with an ESS floor of 0.45, and sigma decayed per iteration learn it.
 # rkhs/MountainCar-v0 measured (results/suite/zoo/mountaincar_100k/mountaincar/rkhs_ac): seeds 0-2;
 # 100k env steps, deterministic evaluation on 1000 episodes every 10k steps: final returns 18.99,
