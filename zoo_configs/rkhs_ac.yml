@@ -111,7 +111,8 @@ InvertedDoublePendulum-v5:
   policy: 'RKHSPolicy'
 
 # The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
-# docs/results.md): 42.5, 32.8, 64.9 at 100k steps on seeds 0-2.
+# docs/results.md): 42.5, 32.8, 64.9 at 100k steps on seeds 0-2. rl_zoo3's gamma for Swimmer did
+# not help here: gamma 0.999 gave 39.5, 25.4, 37.9 and 0.9999 gave 85.9, 29.2, 35.9.
 Swimmer-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
