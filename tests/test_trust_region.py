@@ -11,7 +11,7 @@ import pytest
 from conftest import H_TOY, TOY
 from scipy.integrate import quad
 from scipy.stats import norm
-from stable_baselines3.common.callbacks import CallbackList
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_rkhs import ParametricActorCritic, RKHSActorCritic
@@ -128,6 +128,39 @@ def test_a_time_limit_is_terminal_when_not_bootstrapped():
     model = RKHSActorCritic("RKHSPolicy", StepCounter(gym.make(TOY)), n_steps=30, seed=0, bootstrap_truncated=False)
     (batch,) = collected(model, 1)
     np.testing.assert_array_equal(batch.terminated, [True, False])  # the time limit ends; the cut still bootstraps
+
+
+class StepLocals(BaseCallback):
+    """Records what a callback sees at each env step, as SB3's callbacks read it."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rewards: list[np.ndarray] = []
+        self.dones: list[np.ndarray] = []
+
+    def _on_step(self) -> bool:
+        self.rewards.append(np.array(self.locals["rewards"], dtype=float))
+        self.dones.append(np.array(self.locals["dones"]))
+        return True
+
+
+@pytest.mark.parametrize("batches", [dict(n_steps=50), dict(n_steps=None, n_episodes=2)])
+def test_callbacks_see_each_steps_rewards_in_both_batch_modes(batches):
+    env = make_vec_env(TOY, n_envs=2, seed=0)
+    model = RKHSActorCritic("RKHSPolicy", env, seed=0, **batches)
+    seen = StepLocals()
+    model.learn(200, callback=seen)
+    assert len(seen.rewards) == model.num_timesteps // 2
+    assert all(r.shape == (2,) and d.shape == (2,) for r, d in zip(seen.rewards, seen.dones, strict=True))
+    # the rewards the callback saw, summed per finished episode, are the Monitor's episode returns
+    returns, totals = [], np.zeros(2)
+    for rewards, dones in zip(seen.rewards, seen.dones, strict=True):
+        totals += rewards
+        for e in np.flatnonzero(dones):
+            returns.append(totals[e])
+            totals[e] = 0.0
+    monitored = [info["r"] for info in model.ep_info_buffer]
+    np.testing.assert_allclose(sorted(returns[-len(monitored) :]), sorted(monitored), rtol=1e-5, atol=1e-5)
 
 
 @pytest.mark.parametrize("budget", [300, 1_000, 4_000, 10_000, 50_000])

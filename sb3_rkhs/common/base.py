@@ -638,6 +638,47 @@ class BaseKernelActorCritic(BaseAlgorithm):
         )
 
     # ================================================================= rollouts
+    def _step_env(
+        self, callback: BaseCallback, actions: np.ndarray, learning: bool = True
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]] | None:
+        """One step of every sub-env with the (unclipped) actions, shared by both batch modes.
+
+        Counts the steps in ``num_timesteps`` (and in the line-search count when ``learning`` is
+        False), calls the callback with SB3's locals (``actions``, ``clipped_actions``, ``new_obs``,
+        ``rewards``, ``dones``, ``infos``), refuses a non-finite observation or reward, feeds the
+        ``rollout/*`` statistics, and records the new observation as ``_last_obs``.
+
+        :param callback: the learn() callback
+        :param actions: (n_envs, m) unclipped actions
+        :param learning: whether the step feeds ``rollout/*`` statistics (False for line search)
+        :return: (new_obs as float64, rewards as float64, dones, infos), or None if the callback
+            asked to stop
+        """
+        assert self.env is not None
+        n_envs = self.env.num_envs
+        action_space = self.action_space
+        assert isinstance(action_space, spaces.Box)
+        clipped_actions = np.clip(actions, action_space.low, action_space.high)
+        new_obs, rewards, dones, infos = self.env.step(clipped_actions)
+        self.num_timesteps += n_envs
+        if not learning:
+            self._line_search_timesteps += n_envs
+        callback.update_locals(locals())
+        if not callback.on_step():
+            return None
+        if not (np.all(np.isfinite(np.asarray(new_obs))) and np.all(np.isfinite(rewards))):
+            self._last_episode_starts = np.zeros(n_envs, dtype=bool)
+            raise ValueError(
+                f"the environment returned a non-finite observation or reward at env step {self.num_timesteps} "
+                f"(rewards={rewards}); training stopped and the policy was left as it was before this batch"
+            )
+        if learning:
+            self._update_info_buffer(infos, dones)
+        new_obs = np.asarray(new_obs, dtype=np.float64)
+        self._last_obs = new_obs
+        self._last_episode_starts = dones
+        return new_obs, np.asarray(rewards, dtype=np.float64), dones, infos
+
     def _collect_episodes(
         self,
         callback: BaseCallback,
@@ -683,31 +724,18 @@ class BaseKernelActorCritic(BaseAlgorithm):
         assert isinstance(obs_space, spaces.Box) and isinstance(action_space, spaces.Box)
         final_obs = np.zeros((n_envs, quota, obs_space.shape[0]))
         terminated = np.zeros((n_envs, quota), dtype=bool)
-        low, high = action_space.low, action_space.high
         while np.any(done_count < quota):
             obs = last_obs
             actions = act(obs)
-            clipped_actions = np.clip(actions, low, high)
-            new_obs, rewards, dones, infos = env.step(clipped_actions)
-            self.num_timesteps += n_envs
-            if not learning:
-                self._line_search_timesteps += n_envs
-            callback.update_locals(locals())
-            if not callback.on_step():
+            stepped = self._step_env(callback, actions, learning)
+            if stepped is None:
                 self._last_episode_starts = np.zeros(n_envs, dtype=bool)
                 return None
-            if not (np.all(np.isfinite(np.asarray(new_obs))) and np.all(np.isfinite(rewards))):
-                self._last_episode_starts = np.zeros(n_envs, dtype=bool)
-                raise ValueError(
-                    f"the environment returned a non-finite observation or reward at env step {self.num_timesteps} "
-                    f"(rewards={rewards}); training stopped and the policy was left as it was before this batch"
-                )
-            if learning:
-                self._update_info_buffer(infos, dones)
+            new_obs, rewards, dones, infos = stepped
             recording = done_count < quota
             record_obs.append(obs)
             record_act.append(actions)
-            record_rew.append(np.asarray(rewards, dtype=np.float64))
+            record_rew.append(rewards)
             record_mask.append(recording)
             record_ep.append(done_count.copy())
             record_t.append(t_in_episode.copy())
@@ -718,9 +746,7 @@ class BaseKernelActorCritic(BaseAlgorithm):
                     terminated[e, done_count[e]] = not infos[e].get("TimeLimit.truncated", False)
                 done_count[e] += 1
                 t_in_episode[e] = 0
-            last_obs = np.asarray(new_obs, dtype=np.float64)
-            self._last_obs = last_obs
-            self._last_episode_starts = dones
+            last_obs = new_obs
         # (T, n_envs, ...) -> env-major, time-minor order, so that each episode is contiguous
         mask = np.stack(record_mask, axis=1)
         episode = (np.arange(n_envs)[:, None] * quota + np.stack(record_ep, axis=1))[mask]
@@ -763,26 +789,16 @@ class BaseKernelActorCritic(BaseAlgorithm):
         for t in range(n_steps):
             observations[t] = last_obs
             actions[t] = self.policy.sample(last_obs, rng)
-            new_obs, step_rewards, dones, infos = env.step(np.clip(actions[t], action_space.low, action_space.high))
-            self.num_timesteps += n_envs
-            callback.update_locals(locals())
-            if not callback.on_step():
+            stepped = self._step_env(callback, actions[t])
+            if stepped is None:
                 return None
-            if not (np.all(np.isfinite(np.asarray(new_obs))) and np.all(np.isfinite(step_rewards))):
-                raise ValueError(
-                    f"the environment returned a non-finite observation or reward at env step {self.num_timesteps} "
-                    f"(rewards={step_rewards}); training stopped and the policy was left as it was before this batch"
-                )
-            self._update_info_buffer(infos, dones)
-            rewards[t] = step_rewards
+            new_obs, rewards[t], dones, infos = stepped
             ends[t] = dones
             for e in np.flatnonzero(dones):
                 final_obs[t, e] = infos[e]["terminal_observation"]
                 # a time limit is bootstrapped with V unless bootstrap_truncated is False
                 ended_terminal[t, e] = not (infos[e].get("TimeLimit.truncated", False) and self.bootstrap_truncated)
-            last_obs = np.asarray(new_obs, dtype=np.float64)
-            self._last_obs = last_obs
-            self._last_episode_starts = dones
+            last_obs = new_obs
         # the running episodes end their segments at the batch's end, cut (not terminated)
         cut = ~ends[-1]
         ends[-1] = True

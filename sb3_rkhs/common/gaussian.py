@@ -20,7 +20,7 @@ from scipy.linalg import cho_factor, cho_solve
 from sb3_rkhs.common.base import BaseKernelActorCritic
 from sb3_rkhs.common.constants import SCALE_EPS
 from sb3_rkhs.common.critic import CriticFit, compatible_gram
-from sb3_rkhs.common.policies import LOG_2PI, BaseGaussianPolicy
+from sb3_rkhs.common.policies import BaseGaussianPolicy, gaussian_log_density
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.schedules import log_sigma_gradient
 
@@ -293,9 +293,7 @@ class GaussianKernelActorCritic(BaseKernelActorCritic):
         for epoch in range(self.n_epochs):
             sigma = np.exp(log_sigma)
             z = (actions - mean) / sigma
-            log_ratio = (
-                -0.5 * np.sum(z * z, axis=1) - np.sum(log_sigma) - 0.5 * policy.action_dim * LOG_2PI - log_prob_old
-            )
+            log_ratio = gaussian_log_density(z, log_sigma) - log_prob_old
             weights, clipped = clipped_weights(np.exp(log_ratio), scaled, clip)
             coefficients = regression.coefficients(weights, actions - mean)
             delta = phi @ coefficients

@@ -262,6 +262,16 @@ class BaseKernelPolicy(ABC):
             raise PolicyStateError(f"policy arrays do not fit {type(self).__name__}: {exc}") from exc
 
 
+def gaussian_log_density(z: np.ndarray, log_sigma: np.ndarray) -> np.ndarray:
+    """log N(a; μ, diag σ²) from the standardised residuals z = (a − μ) / σ.
+
+    :param z: (..., m) standardised residuals
+    :param log_sigma: (m,) log σ
+    :return: (...) log densities
+    """
+    return -0.5 * np.sum(z * z, axis=-1) - float(np.sum(log_sigma)) - 0.5 * z.shape[-1] * LOG_2PI
+
+
 class BaseGaussianPolicy(BaseKernelPolicy):
     """Gaussian policy with a state-dependent mean and a diagonal covariance.
 
@@ -318,8 +328,7 @@ class BaseGaussianPolicy(BaseKernelPolicy):
 
     def log_prob_from_mean(self, means: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """log N(a; mean, diag σ²) row-wise, for means given as (..., N, m)."""
-        z = (actions - means) / self.sigma
-        return -0.5 * np.sum(z * z, axis=-1) - float(np.sum(self.log_sigma)) - 0.5 * self.action_dim * LOG_2PI
+        return gaussian_log_density((actions - means) / self.sigma, self.log_sigma)
 
     def sample(self, observations: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """Unclipped actions a ~ π(·|s) for an (N, d) batch."""
