@@ -1,6 +1,6 @@
 """The paper's five controllers on rkhs/Toy-v0 (paper §4, Fig. 1 and Fig. 5), through the sweep runner.
 
-RKHS2 (RKHSActorCritic), Para, Nat, ParaC and RKHS1 run their ``paper`` config entries, which hold
+RKHS2 (PaperRKHSActorCritic), Para, Nat, ParaC and RKHS1 run their ``paper`` config entries, which hold
 the paper's fairness conditions: the same kernel (RBF, a tenth of the state range), the same
 samples per iteration (10 episodes), the same line-search grid (the 50-step grid,
 importance-sampled on the batch) and the same σ schedule (RKHS1's temperature follows it), for
@@ -23,7 +23,7 @@ from pathlib import Path
 
 from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import budget_grid, run_sweep
-from sb3_rkhs.experiments.configs import CONTROLLERS, default_config_dir
+from sb3_rkhs.experiments.configs import PAPER_CONTROLLERS, default_config_dir
 from sb3_rkhs.experiments.report import budget_table, group_runs, markdown_table, read_run, summarise
 from sb3_rkhs.experiments.stats import mean_se
 
@@ -37,7 +37,7 @@ def main() -> None:
     parser.add_argument("--centres", type=int, default=20, help="centre budget of the main table")
     parser.add_argument("--sweep", action="store_true", help="also run the Fig. 5 centre-budget sweep")
     parser.add_argument("--budgets", type=int, nargs="+", default=[2, 5, 10, 20], help="centre budgets of the sweep")
-    parser.add_argument("--controllers", nargs="+", default=list(CONTROLLERS), choices=list(CONTROLLERS))
+    parser.add_argument("--controllers", nargs="+", default=list(PAPER_CONTROLLERS), choices=list(PAPER_CONTROLLERS))
     parser.add_argument("--eval-every", type=int, default=500, help="env steps between evaluations")
     parser.add_argument("--eval-episodes", type=int, default=10)
     parser.add_argument("--results", type=Path, default=Path("results/benchmarks/comparators_toy"))
@@ -81,7 +81,7 @@ def main() -> None:
             f"\ndrop in final return from {high} to {low} centres: "
             + ", ".join(f"{n} {d:.2f}" for n, d in drops.items())
         )
-        rkhs2 = "rkhs_ac-paper"
+        rkhs2 = "rkhs2-paper"
         if rkhs2 in drops and len(drops) > 1:
             others = {n: d for n, d in drops.items() if n != rkhs2}
             verdict = "yes" if all(drops[rkhs2] < d for d in others.values()) else "no"

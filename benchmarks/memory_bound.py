@@ -20,8 +20,7 @@ import time
 
 import gymnasium as gym
 
-from sb3_rkhs import RKHSActorCritic
-from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
+from sb3_rkhs import PaperRKHSActorCritic, RKHSActorCritic
 
 #: the target of the peak resident set size, in GiB
 TARGET_GIB = 4.0
@@ -32,21 +31,20 @@ def main() -> None:
     parser.add_argument("--env", default="Swimmer-v5")
     parser.add_argument("--episodes", type=int, default=50, help="whole episodes per batch")
     parser.add_argument("--iterations", type=int, default=2)
-    parser.add_argument("--paper-settings", action="store_true", help="the paper's Algorithm 1 (PAPER_SETTINGS)")
+    parser.add_argument("--paper-settings", action="store_true", help="the paper's Algorithm 1 (PaperRKHSActorCritic)")
     args = parser.parse_args()
 
     horizon = gym.spec(args.env).max_episode_steps
-    settings = {**PAPER_SETTINGS} if args.paper_settings else {}
-    settings["n_episodes"] = args.episodes
-    model = RKHSActorCritic("RKHSPolicy", args.env, seed=0, **settings)
+    cls = PaperRKHSActorCritic if args.paper_settings else RKHSActorCritic
+    model = cls("RKHSPolicy", args.env, seed=0, n_episodes=args.episodes)
     start = time.perf_counter()
     model.learn(args.iterations * args.episodes * horizon)
     seconds = time.perf_counter() - start
     peak_gib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # ru_maxrss is in KiB on Linux
     print(
-        f"{args.env} ({'PAPER_SETTINGS' if args.paper_settings else 'defaults'}): "
+        f"{args.env} ({cls.__name__}): "
         f"{args.episodes} episodes of up to {horizon} steps per batch, {model._n_iterations} iterations, "
-        f"{model.num_timesteps} env steps in {seconds:.0f} s; the critic is fitted on {model.critic_max_points} points"
+        f"{model.num_timesteps} env steps in {seconds:.0f} s"
     )
     verdict = "PASS" if peak_gib < TARGET_GIB else "FAIL"
     print(f"peak resident memory {peak_gib:.2f} GiB (target < {TARGET_GIB:.0f} GiB): {verdict}")

@@ -10,12 +10,11 @@ returns, and the training wall seconds.
     python benchmarks/toy_defaults.py --seeds 5 --timesteps 10000
     python benchmarks/toy_defaults.py --seeds 5 --timesteps 10000 --paper-settings   # Algorithm 1's settings
 
-``--paper-settings`` passes ``PAPER_SETTINGS`` (the paper's Algorithm 1 as the class ran it by
-default before the trust region became the default), which reproduces that table number for number.
+``--paper-settings`` runs PaperRKHSActorCritic's defaults (the paper's Algorithm 1, which
+RKHSActorCritic ran by default before the trust region became its learner).
 """
 
 import argparse
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +23,6 @@ from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import env_grid, run_sweep
 from sb3_rkhs.experiments.configs import default_config_dir
 from sb3_rkhs.experiments.report import read_run
-from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 ENV = "rkhs/Toy-v0"
 
@@ -40,14 +38,16 @@ def main() -> None:
     parser.add_argument("--eval-episodes", type=int, default=20)
     parser.add_argument("--target", type=float, default=0.95, help="fraction of the optimum")
     parser.add_argument("--optimum", type=float, default=COARSE_OPTIMUM, help="the optimum the target is a fraction of")
-    parser.add_argument("--paper-settings", action="store_true", help="pass PAPER_SETTINGS (Algorithm 1)")
+    parser.add_argument(
+        "--paper-settings", action="store_true", help="PaperRKHSActorCritic's defaults (the paper's Algorithm 1)"
+    )
     parser.add_argument("--results", type=Path, default=None, help="default: results/benchmarks/toy_defaults[_paper]")
     parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: one per core)")
     args = parser.parse_args()
 
     jobs = env_grid(
         [ENV],
-        [("rkhs_ac", "defaults")],
+        [("rkhs2" if args.paper_settings else "rkhs_ac", "defaults")],
         args.seeds,
         default_config_dir(),
         timesteps=args.timesteps,
@@ -55,8 +55,6 @@ def main() -> None:
         eval_episodes=args.eval_episodes,
         eval_seeding="per_seed",
     )
-    if args.paper_settings:
-        jobs = [replace(job, hyperparams={**job.hyperparams, **PAPER_SETTINGS}) for job in jobs]
     if args.results is None:
         args.results = Path("results/benchmarks/toy_defaults" + ("_paper" if args.paper_settings else ""))
     run_sweep(jobs, args.results, workers=args.workers, log=lambda line: None)

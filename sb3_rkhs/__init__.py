@@ -26,13 +26,16 @@ from sb3_rkhs.comparators import (
     ParametricCentresActorCritic,
     ParametricPolicy,
 )
+from sb3_rkhs.paper_rkhs_ac import PaperRKHSActorCritic
 from sb3_rkhs.rkhs_ac import RKHSActorCritic, RKHSPolicy
+from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 __version__ = "0.1.0"
 
 #: every controller of the package by its rl-zoo key (the zoo entry points register these)
 ALGOS: dict[str, type[BaseAlgorithm]] = {
     "rkhs_ac": RKHSActorCritic,
+    "rkhs2": PaperRKHSActorCritic,
     "para": ParametricActorCritic,
     "nat": NaturalActorCritic,
     "parac": ParametricCentresActorCritic,
@@ -41,9 +44,11 @@ ALGOS: dict[str, type[BaseAlgorithm]] = {
 
 __all__ = [
     "ALGOS",
+    "PAPER_SETTINGS",
     "ExpFamilyPolicy",
     "ExpFamilyRKHSActorCritic",
     "NaturalActorCritic",
+    "PaperRKHSActorCritic",
     "ParametricActorCritic",
     "ParametricCentresActorCritic",
     "ParametricPolicy",

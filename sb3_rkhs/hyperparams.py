@@ -35,7 +35,7 @@ def _sample_loop_params(trial: optuna.Trial, centres_name: str) -> dict[str, Any
 
 def convert_loop_params(sampled: dict[str, Any]) -> dict[str, Any]:
     """Turn raw values of the Algorithm 1 space (:func:`_sample_loop_params`, plus ``tolerance``)
-    into keyword arguments of a controller that runs the paper's loop (RKHS1).
+    into keyword arguments of a controller that runs the paper's loop (RKHS2, RKHS1).
 
     :param sampled: the values named as in :func:`_sample_loop_params` (``trial.params``)
     """
@@ -56,7 +56,7 @@ def convert_loop_params(sampled: dict[str, Any]) -> dict[str, Any]:
 def sample_loop_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
-    """Sample the Algorithm 1 loop's hyperparameters (RKHS1's search): bandwidth scale, σ and its
+    """Sample the Algorithm 1 loop's hyperparameters (RKHS2's and RKHS1's search): bandwidth scale, σ and its
     decay, episodes per iteration, centre budget and KMP tolerance, the step-size mode and the
     ESS floor of the importance line search.
 
@@ -82,12 +82,7 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
             "bandwidth_scale": float(sampled["bandwidth_scale"]),
             "sigma_init": float(sampled["sigma_init"]),
         },
-        # the trust-region learner, whatever loop the config entry being tuned runs
-        "n_episodes": None,
-        "advantage": "gae",
-        "step_size": "trust_region",
-        "gradient": "natural",
-        "sigma_mode": "natural",
+        "n_episodes": None,  # batches of n_steps env steps, whatever the config entry being tuned says
         "gamma": 1.0 - float(sampled["one_minus_gamma"]),
         "gae_lambda": float(sampled["gae_lambda"]),
         "n_steps": int(sampled["n_steps"]),
@@ -166,6 +161,7 @@ def _convert_parametric_trial(params: dict[str, Any]) -> dict[str, Any]:
 #: zoo key -> (sampler, converter); comparators add one line each
 SAMPLERS: dict[str, tuple[Callable[..., dict[str, Any]], Callable[[dict[str, Any]], dict[str, Any]]]] = {
     "rkhs_ac": (sample_rkhs_ac_params, convert_rkhs_ac_params),
+    "rkhs2": (sample_loop_params, convert_loop_params),
     "para": (sample_parametric_params, _convert_parametric_trial),
     "nat": (sample_parametric_params, _convert_parametric_trial),
     "parac": (sample_parametric_params, _convert_parametric_trial),

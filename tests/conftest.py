@@ -13,23 +13,20 @@ import sb3_rkhs  # noqa: F401  (registers the envs)
 from sb3_rkhs import (
     ExpFamilyRKHSActorCritic,
     NaturalActorCritic,
+    PaperRKHSActorCritic,
     ParametricActorCritic,
     ParametricCentresActorCritic,
     RKHSActorCritic,
 )
-from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 TOY = "rkhs/Toy-v0"
 H_TOY = 20
-
-#: the paper's Algorithm 1 settings of RKHSActorCritic (its defaults are the trust-region learner's)
-PAPER = {key: value for key, value in PAPER_SETTINGS.items() if key != "n_episodes"}
 
 #: (id, algorithm class, policy name, small-run keyword arguments); batches are 4 Toy episodes
 #: (80 steps) in both batch modes
 ALGORITHM_SPECS: list[tuple[str, type, str, dict[str, Any]]] = [
     ("rkhs_ac", RKHSActorCritic, "RKHSPolicy", {"n_steps": 4 * H_TOY}),
-    ("rkhs_ac_paper", RKHSActorCritic, "RKHSPolicy", PAPER),
+    ("rkhs2", PaperRKHSActorCritic, "RKHSPolicy", {}),
     ("para", ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 10}}),
     ("nat", NaturalActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 10}}),
     ("parac", ParametricCentresActorCritic, "ParametricPolicy", {"policy_kwargs": {"n_centres": 10}}),
@@ -37,17 +34,20 @@ ALGORITHM_SPECS: list[tuple[str, type, str, dict[str, Any]]] = [
 ]
 
 
-@pytest.fixture(params=ALGORITHM_SPECS, ids=[spec[0] for spec in ALGORITHM_SPECS])
-def algo(request) -> Callable[..., Any]:
-    """A factory ``algo(env=TOY, **kwargs)`` for the controller under test (seed 0, batches of 4
-    episodes or of 80 steps); a ``policy_kwargs`` argument is merged into the spec's, and a test's
-    ``n_episodes`` (``n_steps``) replaces the spec's batch mode."""
-    _, cls, policy, defaults = request.param
+#: the learners of the paper's loop (compatible critic, line searches, σ rules): all but the trust-region learner
+PAPER_LOOP_SPECS = [spec for spec in ALGORITHM_SPECS if spec[0] != "rkhs_ac"]
+
+
+def _factory(spec: tuple[str, type, str, dict[str, Any]]) -> Callable[..., Any]:
+    """A factory ``make(env=TOY, **kwargs)`` for a controller (seed 0, batches of 4 episodes or of
+    80 steps); a ``policy_kwargs`` argument is merged into the spec's, and a test's ``n_episodes``
+    (``n_steps``) replaces the spec's batch mode."""
+    name, cls, policy, defaults = spec
 
     def make(env=TOY, **kwargs):
         steps = defaults.get("n_steps")
         batch = {"n_steps": steps} if steps is not None else {"n_episodes": 4}
-        if "n_episodes" in kwargs:
+        if "n_episodes" in kwargs and steps is not None:  # the trust-region learner in whole episodes
             batch = {"n_steps": None}
         elif "n_steps" in kwargs:
             batch = {"n_episodes": None}
@@ -56,6 +56,18 @@ def algo(request) -> Callable[..., Any]:
         return cls(policy, env, **options)
 
     make.cls = cls
-    make.spec = request.param[0]
+    make.spec = name
     make.episodes = defaults.get("n_steps") is None
     return make
+
+
+@pytest.fixture(params=ALGORITHM_SPECS, ids=[spec[0] for spec in ALGORITHM_SPECS])
+def algo(request) -> Callable[..., Any]:
+    """A factory for each controller under test (see :func:`_factory`)."""
+    return _factory(request.param)
+
+
+@pytest.fixture(params=PAPER_LOOP_SPECS, ids=[spec[0] for spec in PAPER_LOOP_SPECS])
+def paper_algo(request) -> Callable[..., Any]:
+    """A factory for each controller of the paper's loop (see :func:`_factory`)."""
+    return _factory(request.param)

@@ -21,7 +21,7 @@ from sb3_rkhs import (
     ParametricCentresActorCritic,
     RKHSActorCritic,
 )
-from sb3_rkhs.common.gaussian import GaussianKernelActorCritic
+from sb3_rkhs.common.gaussian import GaussianActorCritic
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.comparators.parametric.policies import kernel_centre_gradient
 from sb3_rkhs.expansion import KernelExpansion
@@ -203,9 +203,16 @@ def policy_at(policy, theta: np.ndarray, with_centres: bool):
     return policy.with_parameters(theta[: n * m].reshape(n, m), centres)
 
 
+class NaturalCentresActorCritic(NaturalActorCritic):
+    """Nat that also moves its centres: the two class options compose (a subclass that sets both)."""
+
+    adapt_centres = True
+
+
 @pytest.mark.parametrize("adapt_centres", [False, True])
 def test_nat_direction_equals_inverse_brute_force_fisher_times_gradient(adapt_centres):
-    model = para_model(NaturalActorCritic, adapt_centres=adapt_centres, fisher_ridge=1e-3)
+    cls = NaturalCentresActorCritic if adapt_centres else NaturalActorCritic
+    model = para_model(cls, fisher_ridge=1e-3)
     policy = model.policy
     policy.sigma = np.array([0.4, 0.7])
     batch, weights = gaussian_batch(model, n=6)
@@ -264,10 +271,10 @@ def test_parametric_compatible_gram_is_the_gram_of_the_score_features(cls):
             )
     factors = model._compatible_factors(batch)
     expected = features @ features.T
-    np.testing.assert_allclose(factors.gram(None, None, model._state_gram(obs)), expected, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(factors.gram(None, None, model.policy.state_gram(obs)), expected, rtol=1e-6, atol=1e-8)
     # a block of it (rows × a subset of columns), as the critic forms it on large batches
     rows, cols = np.array([0, 2, 5]), np.array([1, 2, 6])
-    block = factors.gram(rows, cols, model._state_gram(obs[rows], obs[cols]))
+    block = factors.gram(rows, cols, model.policy.state_gram(obs[rows], obs[cols]))
     np.testing.assert_allclose(block, expected[np.ix_(rows, cols)], rtol=1e-6, atol=1e-8)
 
 
@@ -287,7 +294,7 @@ def test_parac_candidate_log_ratios_are_exact_for_every_step():
         log_p = -0.5 * np.sum(z**2, axis=1) - np.sum(np.log(policy.sigma)) - np.log(2 * np.pi)
         np.testing.assert_allclose(ratios[k], log_p - policy.log_prob(batch.observations, batch.actions), atol=1e-10)
     # a linearised score (the default for a mean linear in the step) would be wrong at large steps
-    linear = GaussianKernelActorCritic._candidate_log_ratios(model, batch, direction, steps)
+    linear = GaussianActorCritic._candidate_log_ratios(model, batch, direction, steps)
     assert not np.allclose(linear[-1], ratios[-1])
 
 
@@ -509,7 +516,7 @@ def test_fairness_options_give_the_same_kernel_budget_samples_and_grid():
     reference = models[0].policy.state_gram(states)
     for model in models:
         np.testing.assert_array_equal(model.policy.bandwidth, [1.6])
-        np.testing.assert_array_equal(model._state_gram(states), reference)
+        np.testing.assert_array_equal(model.policy.state_gram(states), reference)
         assert (model.n_episodes, model.n_step_candidates, model.step_size) == (7, 13, "importance")
         assert getattr(model, "max_centres", None) == 20 or model.policy.n_centres == 20
 

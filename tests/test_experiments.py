@@ -306,8 +306,8 @@ def test_config_sources_and_equal_budgets(tmp_path):
     assert resolve_config("ppo", TOY, config_dir, config_set="defaults").hyperparams["policy"] == "MlpPolicy"
     # the paper set reads the paper folder
     (config_dir / "paper").mkdir()
-    (config_dir / "paper" / "rkhs_ac.yml").write_text(f"{TOY}:\n  n_timesteps: 40\n  max_centres: 3\n")
-    paper = resolve_config("rkhs_ac", TOY, config_dir, config_set="paper")
+    (config_dir / "paper" / "rkhs2.yml").write_text(f"{TOY}:\n  n_timesteps: 40\n  max_centres: 3\n")
+    paper = resolve_config("rkhs2", TOY, config_dir, config_set="paper")
     assert paper.hyperparams == {"n_timesteps": 40, "max_centres": 3} and "paper" in paper.source
     # PPO: rl_zoo3's tuned Pendulum-v1 entry, at the rkhs_ac budget; on Toy, SB3's defaults
     ppo = resolve_config("ppo", "rkhs/PendulumSwingup-v0", config_dir)
@@ -333,7 +333,7 @@ def test_bad_names_list_the_valid_ones(capsys):
     assert resolve_env("Pendulum-v1") == "Pendulum-v1"
     with pytest.raises(ValueError, match="unknown config set 'tuned'"):
         resolve_algos(["rkhs_ac:tuned"])
-    with pytest.raises(ValueError, match="valid: rkhs_ac, para, nat, parac, rkhs1, ppo, sac"):
+    with pytest.raises(ValueError, match="valid: rkhs_ac, rkhs2, para, nat, parac, rkhs1, ppo, sac"):
         resolve_algos(["rkhs_ac", "dqn"])
     with pytest.raises(SystemExit) as exit_info:
         cli.main(["paper", "--envs", "toy,cartpole", "--seeds", "1"])

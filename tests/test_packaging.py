@@ -157,7 +157,7 @@ def test_zoo_train_without_conf_from_another_directory(tmp_path):
     run_dir = tmp_path / "logs" / "rkhs_ac" / "rkhs-Toy-v0_1"
     model = sb3_rkhs.RKHSActorCritic.load(run_dir / "rkhs-Toy-v0.zip")
     # the Toy entry of the packaged YAML: the defaults, whose "auto" batch is the whole 200-step budget
-    assert model.step_size == "trust_region" and model.num_timesteps == 200 and model._n_iterations == 1
+    assert model.num_timesteps == 200 and model._n_iterations == 1
     saved_args = dict(yaml.unsafe_load((run_dir / "rkhs-Toy-v0" / "args.yml").read_text()))
     assert saved_args["conf_file"] == str(default_config_dir() / "rkhs_ac.yml")
 

@@ -15,7 +15,8 @@ from sb3_rkhs import (
 
 DATA = Path(__file__).parent / "data" / "release_0.1.0"
 
-#: file stem -> the class that loads it (``rkhs_ac_paper`` is RKHSActorCritic with the paper's settings, as 0.1.0 ran them)
+#: file stem -> the class that loads it (``rkhs_ac_paper``: RKHSActorCritic with the paper's settings, as 0.1.0
+#: ran them)
 SAVED = {
     "rkhs_ac": RKHSActorCritic,
     "rkhs_ac_paper": RKHSActorCritic,

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
-from sb3_rkhs import RKHSActorCritic
+from sb3_rkhs import PaperRKHSActorCritic, RKHSActorCritic
 from sb3_rkhs.common.sparsification import KernelSparsification
 from sb3_rkhs.expansion import KernelExpansion
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
@@ -337,10 +337,10 @@ def test_kmp_says_in_the_log_when_it_drops_dependent_columns(caplog):
 
 
 # ---------------------------------------------------------------------------------------- bounded memory
-def test_the_critic_on_a_subset_of_a_large_batch_equals_the_direct_computation(algo):
+def test_the_critic_on_a_subset_of_a_large_batch_equals_the_direct_computation(paper_algo):
     """Past critic_max_points, the critic is fitted on a random subset and evaluated on the whole
     batch in chunks: the advantages equal K(all, subset) β computed in one piece."""
-    model = algo(critic_max_points=30)
+    model = paper_algo(critic_max_points=30)
     model.learn(4 * H_TOY)  # resolves the kernel on a first batch
     callback = CallbackList([])
     callback.init_callback(model)
@@ -349,12 +349,13 @@ def test_the_critic_on_a_subset_of_a_large_batch_equals_the_direct_computation(a
     returns = np.random.default_rng(0).normal(size=batch.n_steps)
     points = np.sort(np.random.default_rng(1).choice(batch.n_steps, 30, replace=False))
     factors = model._compatible_factors(batch)
-    fit = model._fit_critic_on_points(batch, factors, returns, points)
+    critic, state_gram = model._estimator, model.policy.state_gram
+    fit = critic._fit_on_points(batch, factors, state_gram, returns, points, model._rng)
     obs = batch.observations
-    sub = model._fit_critic(
-        model._state_gram(obs[points]), factors.gram(points, points, model._state_gram(obs[points])), returns[points]
+    sub = critic._fit(
+        state_gram(obs[points]), factors.gram(points, points, state_gram(obs[points])), returns[points], model._rng
     )
-    cross = model._state_gram(obs, obs[points])
+    cross = state_gram(obs, obs[points])
     np.testing.assert_allclose(
         fit.advantages, factors.gram(np.arange(batch.n_steps), points, cross) @ sub.weights, rtol=1e-10, atol=1e-12
     )
@@ -372,7 +373,7 @@ def test_a_critic_too_large_for_the_machine_is_refused_before_any_allocation():
     with pytest.raises(
         ValueError, match=r"critic_max_points=10000000 would need about .* GiB .* more than this machine's"
     ):
-        RKHSActorCritic("RKHSPolicy", TOY, critic_max_points=10_000_000)
+        PaperRKHSActorCritic("RKHSPolicy", TOY, critic_max_points=10_000_000)
 
 
 def test_a_batch_too_large_for_the_machine_is_refused_before_its_value_and_basis_arrays(monkeypatch):
@@ -392,7 +393,7 @@ def test_a_batch_too_large_for_the_machine_is_refused_before_its_value_and_basis
         return out
 
     monkeypatch.setattr(ScalarKernel, "__call__", recording)
-    common = dict(seed=0, n_steps=2000, critic_max_points=100)
+    common = dict(seed=0, n_steps=2000)
     # V on 2000 centres: 2 arrays of 2000 × (2000 + 1 + 1) floats, 61 MiB
     model = RKHSActorCritic("RKHSPolicy", TOY, value_centres=5000, **common)
     with pytest.raises(ValueError, match=r"value_centres=5000 would need about 0\.1 GiB .* 2000 × 2002, more than"):

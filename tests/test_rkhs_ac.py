@@ -1,4 +1,5 @@
-"""RKHSActorCritic specifics: the paper's step-size and σ modes, and a learning smoke test of the defaults."""
+"""The RKHS learners' specifics: the paper's step-size and σ modes (PaperRKHSActorCritic), and a learning smoke
+test of RKHSActorCritic's defaults."""
 
 import gymnasium as gym
 import numpy as np
@@ -6,14 +7,13 @@ from conftest import H_TOY, TOY
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.monitor import Monitor
 
-from sb3_rkhs import RKHSActorCritic
-from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
+from sb3_rkhs import PaperRKHSActorCritic, RKHSActorCritic
 
 
-def make_model(env=TOY, **kwargs) -> RKHSActorCritic:
-    """RKHSActorCritic with the paper's settings (4 episodes per batch), the step rules these tests vary."""
-    options = {**PAPER_SETTINGS, "seed": 0, "n_episodes": 4, **kwargs}
-    return RKHSActorCritic("RKHSPolicy", env, **options)
+def make_model(env=TOY, **kwargs) -> PaperRKHSActorCritic:
+    """The paper's learner (4 episodes per batch), whose step and σ rules these tests vary."""
+    options = {"seed": 0, "n_episodes": 4, **kwargs}
+    return PaperRKHSActorCritic("RKHSPolicy", env, **options)
 
 
 def test_learns_toy_quickly():

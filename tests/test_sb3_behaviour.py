@@ -20,7 +20,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.logger import configure
 from stable_baselines3.common.monitor import Monitor
 
-from sb3_rkhs import ExpFamilyRKHSActorCritic, RKHSActorCritic
+from sb3_rkhs import ExpFamilyRKHSActorCritic, PaperRKHSActorCritic, RKHSActorCritic
 
 
 class StepRecorder(BaseCallback):
@@ -120,10 +120,12 @@ def test_logger_outputs_and_tensorboard_tags(algo, tmp_path):
     tags = set(acc.Tags()["scalars"])
     expected = {"rollout/ep_rew_mean", "train/n_centres", "train/critic_r2", "time/fps"}
     # the line searches log their step; the trust region its number of steps and their KL
-    expected |= {"train/step_size"} if model.step_size != "trust_region" else {"train/n_epochs", "train/approx_kl"}
+    trust_region = isinstance(model, RKHSActorCritic)
+    expected |= {"train/n_epochs", "train/approx_kl"} if trust_region else {"train/step_size"}
     # each representation logs the norms of its own geometry and its own exploration scale
     own = {
         RKHSActorCritic: {"train/sigma", "train/grad_rkhs_norm", "train/h_rkhs_norm"},
+        PaperRKHSActorCritic: {"train/sigma", "train/grad_rkhs_norm", "train/h_rkhs_norm"},
         ExpFamilyRKHSActorCritic: {"train/temperature", "train/grad_rkhs_norm", "train/f_rkhs_norm"},
     }.get(algo.cls, {"train/sigma", "train/grad_norm", "train/weight_norm"})
     assert expected | own <= tags, (expected | own) - tags

@@ -116,7 +116,7 @@ def test_a_gpu_device_is_refused_with_a_warning():
 @pytest.mark.parametrize(
     "cls, policy, kwargs, hint",
     [
-        (RKHSActorCritic, "RKHSPolicy", {"learning_rate": 3e-4}, "the step size is step_size"),
+        (RKHSActorCritic, "RKHSPolicy", {"learning_rate": 3e-4}, "the step size is set by the learner's step rule"),
         (RKHSActorCritic, "RKHSPolicy", {"batch_size": 64}, "n_episodes whole episodes"),
         (RKHSActorCritic, "RKHSPolicy", {"buffer_size": 100}, "no replay buffer"),
         (RKHSActorCritic, "RKHSPolicy", {"kernel": "rbf"}, "kernel is a policy option: pass policy_kwargs=dict"),

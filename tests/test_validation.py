@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 from conftest import H_TOY, TOY
 
-from sb3_rkhs import ExpFamilyRKHSActorCritic, NaturalActorCritic, ParametricActorCritic, RKHSActorCritic
+from sb3_rkhs import (
+    ExpFamilyRKHSActorCritic,
+    NaturalActorCritic,
+    PaperRKHSActorCritic,
+    ParametricActorCritic,
+    RKHSActorCritic,
+)
 from sb3_rkhs.common.validation import check_choice, check_int, check_matrix, check_positive, check_real
 
 
@@ -49,7 +55,7 @@ def test_check_matrix_shape_and_finiteness():
         check_matrix([[np.nan]], "A", "(n, d)")
 
 
-# ---------------------------------------------------------------------------------------- the loop, every controller
+# ---------------------------------------------------------------------------------------- every controller
 @pytest.mark.parametrize(
     "kwargs, match",
     [
@@ -58,6 +64,21 @@ def test_check_matrix_shape_and_finiteness():
         ({"policy_kwargs": {"sigma_init": 0.0}}, "sigma_init must be a positive"),
         ({"policy_kwargs": {"sigma_init": -1.0}}, "sigma_init must be a positive"),
         ({"sigma_min": 0.0}, "sigma_min must be"),
+        ({"n_threads": 0}, "n_threads must be an integer >= 1"),
+        ({"bootstrap_truncated": "yes"}, "bootstrap_truncated must be True or False"),
+        ({"policy_kwargs": {"kernel": "cosine"}}, "unknown kernel"),
+        ({"policy_kwargs": {"bandwidth": -1.0}}, "bandwidth"),
+    ],
+)
+def test_nonsensical_loop_hyperparameters_raise(algo, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        algo(**kwargs)
+
+
+# ---------------------------------------------------------------------------------------- the paper's loop
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
         ({"n_episodes": 0}, "n_episodes must be an integer >= 1"),
         ({"critic_max_centres": 0}, "critic_max_centres must be an integer >= 1"),
         ({"n_step_candidates": 0}, "n_step_candidates must be an integer >= 1"),
@@ -75,23 +96,45 @@ def test_check_matrix_shape_and_finiteness():
         ({"critic": "svm"}, "critic must be one of"),
         ({"baseline": "learned"}, "baseline must be one of"),
         ({"gradient": "mirror"}, "gradient must be one of"),
-        ({"n_threads": 0}, "n_threads must be an integer >= 1"),
-        ({"bootstrap_truncated": "yes"}, "bootstrap_truncated must be True or False"),
-        ({"policy_kwargs": {"kernel": "cosine"}}, "unknown kernel"),
-        ({"policy_kwargs": {"bandwidth": -1.0}}, "bandwidth"),
     ],
 )
-def test_nonsensical_loop_hyperparameters_raise(algo, kwargs, match):
+def test_nonsensical_paper_loop_hyperparameters_raise(paper_algo, kwargs, match):
     with pytest.raises(ValueError, match=match):
-        algo(**kwargs)
+        paper_algo(**kwargs)
+
+
+# ---------------------------------------------------------------------------------------- the trust region
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"n_steps": 0}, "n_steps must be an integer >= 1"),
+        ({"n_steps": None}, "give either n_steps"),
+        ({"n_epochs": 0}, "n_epochs must be an integer >= 1"),
+        ({"step_kl": 0.0}, "step_kl must be positive"),
+        ({"target_kl": -1.0}, "target_kl must be positive"),
+        ({"gae_lambda": 1.5}, "gae_lambda must be in"),
+        ({"value_centres": 0}, "value_centres must be an integer >= 1"),
+        ({"clip_range": -0.1}, "clip_range must be non-negative"),
+        ({"sigma_lr": -1.0}, "sigma_lr must be non-negative"),
+        ({"compression": "random"}, "compression must be one of"),
+        ({"normalize_advantage": 1}, "normalize_advantage must be True or False"),
+    ],
+)
+def test_nonsensical_trust_region_hyperparameters_raise(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        RKHSActorCritic("RKHSPolicy", TOY, **kwargs)
 
 
 def test_hyperparameters_changed_on_load_are_checked_and_take_effect(algo, tmp_path):
     model = algo()
     model.learn(2 * 4 * H_TOY)
     model.save(tmp_path / "model.zip")
-    loaded = algo.cls.load(tmp_path / "model.zip", step_size=0.05)
-    assert loaded.step_size_schedule is not None and loaded.step_size_schedule(1.0) == 0.05
+    if algo.spec == "rkhs_ac":
+        loaded = algo.cls.load(tmp_path / "model.zip", step_kl=0.05)
+        assert loaded.step_kl == 0.05
+    else:
+        loaded = algo.cls.load(tmp_path / "model.zip", step_size=0.05)
+        assert loaded._step_rule.schedule(1.0) == 0.05
     with pytest.raises(ValueError, match="gamma must be in"):
         algo.cls.load(tmp_path / "model.zip", gamma=2.0)
 
@@ -101,10 +144,15 @@ def test_hyperparameters_changed_on_load_are_checked_and_take_effect(algo, tmp_p
     "cls, policy, kwargs, match",
     [
         (RKHSActorCritic, "RKHSPolicy", {"max_centres": 0}, "max_centres must be an integer"),
-        (RKHSActorCritic, "RKHSPolicy", {"grad_max_centres": 0}, "grad_max_centres must be an integer"),
+        (PaperRKHSActorCritic, "RKHSPolicy", {"grad_max_centres": 0}, "grad_max_centres must be an integer"),
         (RKHSActorCritic, "RKHSPolicy", {"kmp_max_points": 0}, "kmp_max_points must be an integer"),
         (RKHSActorCritic, "RKHSPolicy", {"tolerance": 2.0}, "tolerance must be a relative KMP tolerance"),
-        (RKHSActorCritic, "RKHSPolicy", {"grad_tolerance": -1.0}, "grad_tolerance must be a relative KMP tolerance"),
+        (
+            PaperRKHSActorCritic,
+            "RKHSPolicy",
+            {"grad_tolerance": -1.0},
+            "grad_tolerance must be a relative KMP tolerance",
+        ),
         (RKHSActorCritic, "RKHSPolicy", {"policy_kwargs": {"bandwidth": [1.0, 2.0]}}, "bandwidth"),
         (RKHSActorCritic, "RKHSPolicy", {"policy_kwargs": {"bandwidth": "wide"}}, "bandwidth must be"),
         (RKHSActorCritic, "RKHSPolicy", {"policy_kwargs": {"bandwidth_scale": 0.0}}, "bandwidth_scale"),
@@ -116,8 +164,7 @@ def test_hyperparameters_changed_on_load_are_checked_and_take_effect(algo, tmp_p
             {"policy_kwargs": {"n_centres": 0}},
             "n_centres must be an integer",
         ),
-        (ParametricActorCritic, "ParametricPolicy", {"fisher_ridge": -1.0}, "fisher_ridge"),
-        (ParametricActorCritic, "ParametricPolicy", {"natural": "yes"}, "natural must be True or False"),
+        (NaturalActorCritic, "ParametricPolicy", {"fisher_ridge": -1.0}, "fisher_ridge"),
         (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"init_scale": -1.0}}, "init_scale"),
         (NaturalActorCritic, "ParametricPolicy", {"gradient": "natural"}, "choose one"),
         (ParametricActorCritic, "ParametricPolicy", {"policy_kwargs": {"centres": "random"}}, "centres must be one of"),

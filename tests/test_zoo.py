@@ -17,14 +17,15 @@ from PIL import Image as PILImage
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 import sb3_rkhs  # noqa: F401  (registers the envs)
-from sb3_rkhs import RKHSActorCritic
+from sb3_rkhs import PaperRKHSActorCritic, RKHSActorCritic
 from sb3_rkhs.common import plotting
 from sb3_rkhs.hyperparams import convert_rkhs_ac_params, sample_rkhs_ac_params
-from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the paper entries: whole episodes, so the iteration counts below are exact (10 Toy episodes of 20 steps)
-CONFIG = str(ROOT / "zoo_configs" / "paper" / "rkhs_ac.yml")
+CONFIG = str(ROOT / "zoo_configs" / "paper" / "rkhs2.yml")
+#: the trust-region learner's entries
+ZOO_CONFIG = str(ROOT / "zoo_configs" / "rkhs_ac.yml")
 TOY = "rkhs/Toy-v0"
 SAMPLED = {
     "one_minus_gamma",
@@ -57,7 +58,7 @@ def toy_run(tmp_path_factory) -> SimpleNamespace:
     stdout = zoo(
         "train",
         "--algo",
-        "rkhs_ac",
+        "rkhs2",
         "--env",
         TOY,
         "-conf",
@@ -78,13 +79,13 @@ def toy_run(tmp_path_factory) -> SimpleNamespace:
         "plot_interval:1",
         cwd=root,
     )
-    run_dir = root / "logs" / "rkhs_ac" / "rkhs-Toy-v0_1"
+    run_dir = root / "logs" / "rkhs2" / "rkhs-Toy-v0_1"
     return SimpleNamespace(root=root, stdout=stdout, run_dir=run_dir, model_path=run_dir / "rkhs-Toy-v0.zip")
 
 
 # ----------------------------------------------------------------------------- train
 def test_train_uses_the_config_and_flags(toy_run):
-    model = RKHSActorCritic.load(toy_run.model_path)
+    model = PaperRKHSActorCritic.load(toy_run.model_path)
     assert model.max_centres == 20 and model.gamma == 0.99  # the Toy entry of the YAML
     assert model.plot_interval == 1  # -params
     assert model.seed == 1 and model.num_timesteps == 400 and model._n_iterations == 2
@@ -99,7 +100,7 @@ def test_continue_training_from_a_saved_agent(toy_run):
     stdout = zoo(
         "train",
         "--algo",
-        "rkhs_ac",
+        "rkhs2",
         "--env",
         TOY,
         "-conf",
@@ -117,8 +118,8 @@ def test_continue_training_from_a_saved_agent(toy_run):
         cwd=toy_run.root,
     )
     assert "Loading pretrained agent" in stdout
-    first = RKHSActorCritic.load(toy_run.model_path)
-    continued = RKHSActorCritic.load(toy_run.root / "logs" / "rkhs_ac" / "rkhs-Toy-v0_2" / "rkhs-Toy-v0.zip")
+    first = PaperRKHSActorCritic.load(toy_run.model_path)
+    continued = PaperRKHSActorCritic.load(toy_run.root / "logs" / "rkhs2" / "rkhs-Toy-v0_2" / "rkhs-Toy-v0.zip")
     assert continued._n_iterations == first._n_iterations + 1  # one more iteration on top of the loaded two
 
 
@@ -127,7 +128,7 @@ def test_enjoy_runs_the_trained_agent(toy_run):
     stdout = zoo(
         "enjoy",
         "--algo",
-        "rkhs_ac",
+        "rkhs2",
         "--env",
         TOY,
         "-f",
@@ -139,7 +140,7 @@ def test_enjoy_runs_the_trained_agent(toy_run):
         "50",
         cwd=toy_run.root,
     )
-    assert "Loading logs/rkhs_ac/rkhs-Toy-v0_1/rkhs-Toy-v0.zip" in stdout
+    assert "Loading logs/rkhs2/rkhs-Toy-v0_1/rkhs-Toy-v0.zip" in stdout
     assert "2 Episodes" in stdout and "Mean episode length: 20.00" in stdout
 
 
@@ -147,7 +148,7 @@ def test_record_video_writes_an_mp4(toy_run):
     zoo(
         "record_video",
         "--algo",
-        "rkhs_ac",
+        "rkhs2",
         "--env",
         TOY,
         "-f",
@@ -172,7 +173,7 @@ def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
     zoo(
         "train",
         "--algo",
-        "rkhs_ac",
+        "rkhs2",
         "--env",
         "Pendulum-v1",
         "-conf",
@@ -191,9 +192,9 @@ def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
         "sigma_schedule:'lin_0.5'",
         cwd=tmp_path,
     )
-    model = RKHSActorCritic.load(tmp_path / "logs" / "rkhs_ac" / "Pendulum-v1_1" / "Pendulum-v1.zip")
+    model = PaperRKHSActorCritic.load(tmp_path / "logs" / "rkhs2" / "Pendulum-v1_1" / "Pendulum-v1.zip")
     assert model.n_episodes == 1 and model.num_timesteps == 200  # one 200-step episode
-    assert model.sigma_mode == "schedule" and model.sigma_schedule_fn(0.5) == pytest.approx(0.25)  # lin_0.5
+    assert model.sigma_mode == "schedule" and model._exploration.schedule(0.5) == pytest.approx(0.25)  # lin_0.5
     assert model.policy_kwargs == {
         "sigma_init": 1.0,
         "bandwidth": "range",
@@ -201,7 +202,7 @@ def test_pendulum_v1_train_with_params_and_enjoy(tmp_path):
         "linear": False,
     }  # evaluated from the YAML string
     stdout = zoo(
-        "enjoy", "--algo", "rkhs_ac", "--env", "Pendulum-v1", "-f", "logs", "--no-render", "-n", "200", cwd=tmp_path
+        "enjoy", "--algo", "rkhs2", "--env", "Pendulum-v1", "-f", "logs", "--no-render", "-n", "200", cwd=tmp_path
     )
     assert "1 Episodes" in stdout and "Mean episode length: 200.00" in stdout
 
@@ -216,7 +217,7 @@ def test_optimize_fills_a_shared_sqlite_study(tmp_path):
         "--env",
         TOY,
         "-conf",
-        CONFIG,
+        ZOO_CONFIG,
         "-optimize",
         "--n-trials",
         "2",
@@ -249,10 +250,10 @@ def test_sampled_parameters_build_a_model():
         trial = study.ask()
         params = sample_rkhs_ac_params(trial, n_actions=1, n_envs=1, additional_args={})
         assert params == convert_rkhs_ac_params(trial.params)  # what --trial-id rebuilds from the study
-        # over a paper-style entry (whole episodes, line search), the sample still sets the trust region
-        model = RKHSActorCritic("RKHSPolicy", TOY, **{**PAPER_SETTINGS, **params})
+        # over an entry of whole episodes, the sample still sets batches of env steps
+        model = RKHSActorCritic("RKHSPolicy", TOY, **{"n_episodes": 10, **params})
         assert model.policy.bandwidth_scale == params["policy_kwargs"]["bandwidth_scale"]
-        assert 0.9 <= model.gamma < 1.0 and model.step_size == "trust_region" and model.n_episodes is None
+        assert 0.9 <= model.gamma < 1.0 and model.n_episodes is None
         assert model.max_centres == params["max_centres"] and model.n_steps == params["n_steps"]
         model.learn(2 * params["n_steps"])
         assert model.num_timesteps == 2 * params["n_steps"]
@@ -277,7 +278,7 @@ def test_register_and_usage_errors(capsys):
 
 # ----------------------------------------------------------------------------- TensorBoard
 def test_tensorboard_holds_standard_train_and_policy_tags(toy_run):
-    (event_file,) = (toy_run.root / "tb" / "rkhs-Toy-v0" / "RKHSActorCritic_1").glob("events.out.tfevents.*")
+    (event_file,) = (toy_run.root / "tb" / "rkhs-Toy-v0" / "PaperRKHSActorCritic_1").glob("events.out.tfevents.*")
     events = EventAccumulator(str(event_file), size_guidance={"scalars": 0, "images": 0, "histograms": 0})
     events.Reload()
     tags = events.Tags()
@@ -301,7 +302,7 @@ def test_tensorboard_holds_standard_train_and_policy_tags(toy_run):
     for histogram in histograms:
         assert histogram.histogram_value.num == n_centres[histogram.step]  # one norm per centre
 
-    model = RKHSActorCritic.load(toy_run.model_path)
+    model = PaperRKHSActorCritic.load(toy_run.model_path)
     norms = plotting.coefficient_norms(model.policy.expansion.coefs)
     assert histograms[-1].histogram_value.max == pytest.approx(norms.max())
     assert histograms[-1].histogram_value.min == pytest.approx(norms.min())
@@ -311,7 +312,7 @@ def test_tensorboard_holds_standard_train_and_policy_tags(toy_run):
     assert np.abs(logged.astype(int) - expected_image.astype(int)).mean() < 1.0  # the final policy's picture
 
 
-@pytest.mark.parametrize("key", ["rkhs_ac", "para", "nat", "parac", "rkhs1"])
+@pytest.mark.parametrize("key", ["rkhs_ac", "rkhs2", "para", "nat", "parac", "rkhs1"])
 def test_every_controller_has_a_sampler_whose_params_build_it(key):
     from sb3_rkhs import ALGOS
     from sb3_rkhs.hyperparams import SAMPLERS
@@ -324,7 +325,7 @@ def test_every_controller_has_a_sampler_whose_params_build_it(key):
         assert params == converter(trial.params)
         cls = ALGOS[key]
         model = cls(next(iter(cls.policy_aliases)), TOY, **params)
-        assert model.n_episodes == params.get("n_episodes") and model.n_steps == params.get("n_steps")
+        assert model.n_episodes == params.get("n_episodes") and getattr(model, "n_steps", None) == params.get("n_steps")
         centres = params.get("n_centres", params.get("max_centres"))
         assert centres in (getattr(model, "n_centres", None), getattr(model, "max_centres", None))
 
@@ -352,7 +353,7 @@ def test_comparator_configs_share_the_rkhs_ac_loop_settings(comparator):
     from sb3_rkhs.experiments.configs import parse_python_kwargs
 
     paper = ROOT / "zoo_configs" / "paper"
-    reference = yaml.safe_load((paper / "rkhs_ac.yml").read_text())
+    reference = yaml.safe_load((paper / "rkhs2.yml").read_text())
     other = yaml.safe_load((paper / f"{comparator}.yml").read_text())
     for env_id in ("rkhs/Toy-v0", "rkhs/MountainCar-v0", "rkhs/PendulumSwingup-v0", "rkhs/Quadcopter-v0"):
         mine, theirs = reference[env_id], other.get(env_id)

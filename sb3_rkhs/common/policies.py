@@ -12,6 +12,7 @@ in the middle of the box on any Box action space; on symmetric boxes c = 0 and h
 import copy
 import pathlib
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from typing import Any, TypeVar
 
 import numpy as np
@@ -69,6 +70,9 @@ class BaseKernelPolicy(ABC):
 
     #: log of the exploration scale (σ per action dimension for a Gaussian, RKHS1's temperature)
     log_sigma: np.ndarray
+    #: the state-value function V(s) of the learner that trains this policy (an (N, d) → (N,) callable;
+    #: None until the learner has fitted one)
+    value_function: Callable[[np.ndarray], np.ndarray] | None = None
 
     def __init__(self, observation_space: spaces.Box, action_space: spaces.Box, seed: int | None = None) -> None:
         check_box_spaces(observation_space, action_space)
@@ -171,6 +175,24 @@ class BaseKernelPolicy(ABC):
         actions = self.deterministic_action(obs) if deterministic else self.sample(obs, self.rng)
         actions = np.clip(actions, self.action_low, self.action_high).astype(self.action_space.dtype)
         return (actions if batch else actions[0]), state
+
+    def predict_values(self, observation: np.ndarray) -> np.ndarray:
+        """V(s), the state value of the learner's last fitted value function, as SB3's policies give it.
+
+        The learner's value function (the trust-region learner's GAE value function, the paper's
+        kernel baseline) estimates the return from s under this policy, with the learner's γ.
+
+        :param observation: one observation or a batch
+        :return: the values, of shape (1,) for one observation or (n, 1) for a batch
+        """
+        obs, batch = self.check_observation(observation)
+        if self.value_function is None:
+            raise RuntimeError(
+                f"{type(self).__name__} has no value function yet: it is fitted on the first batch of learn() "
+                "(a policy loaded on its own, without its algorithm, has none)"
+            )
+        values = np.asarray(self.value_function(obs), dtype=np.float64).reshape(-1, 1)
+        return values if batch else values[0]
 
     def set_training_mode(self, mode: bool) -> None:  # noqa: B027 (SB3's API; nothing changes mode here)
         """No-op, for API parity with SB3 policies (there are no layers whose mode changes)."""

@@ -11,8 +11,6 @@ from stable_baselines3.common.utils import FloatSchedule, LinearSchedule
 
 from sb3_rkhs.common.constants import SCALE_EPS
 
-SIGMA_MODES = ("natural", "decay", "schedule", "gradient")
-
 
 def as_schedule(value: float | str | Callable[[float], float], name: str) -> FloatSchedule:
     """Turn a float, a callable or a ``"lin_X"`` string into an SB3 ``FloatSchedule``.

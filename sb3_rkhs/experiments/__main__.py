@@ -1,7 +1,7 @@
 """Command line of the sweep runner.
 
     python -m sb3_rkhs.experiments paper --envs toy,mountaincar --seeds 10
-    python -m sb3_rkhs.experiments paper --envs toy --seeds 2 --algos rkhs_ac,ppo,sac --timesteps 2000
+    python -m sb3_rkhs.experiments paper --envs toy --seeds 2 --algos rkhs2,ppo,sac --timesteps 2000
     python -m sb3_rkhs.experiments paper --envs pendulum --seeds 5 --engine ray --address auto
     python -m sb3_rkhs.experiments budget --budgets 2,5,10,20 --seeds 10
     python -m sb3_rkhs.experiments suite --envs Pendulum-v1,Swimmer-v5 --algos rkhs_ac:defaults,ppo:defaults --seeds 3
@@ -24,11 +24,11 @@ from pathlib import Path
 
 from sb3_rkhs.experiments.comments import curve_comments
 from sb3_rkhs.experiments.configs import (
-    ALL_ALGOS,
+    BASELINES,
     CENTRE_PARAMETER,
     CONFIG_SETS,
-    CONTROLLERS,
     ENVS,
+    PAPER_CONTROLLERS,
     default_config_dir,
     load_entries,
     resolve_algos,
@@ -120,11 +120,11 @@ def build_parser() -> argparse.ArgumentParser:
         default=list(ENVS),
         help=f"comma-separated envs: {', '.join(ENVS)} or their rkhs/* ids (default all four)",
     )
-    _add_sweep_options(paper, ALL_ALGOS, DEFAULT_SETS["paper"])
+    _add_sweep_options(paper, (*PAPER_CONTROLLERS, *BASELINES), DEFAULT_SETS["paper"])
     budget = commands.add_parser("budget", help="the controllers with each centre budget on Toy (Figure 5)")
     budget.add_argument("--budgets", type=_integers, default=[2, 5, 10, 20], help="comma-separated centre budgets")
     budget.add_argument("--env", default="toy", help="the env (default toy, as in the paper)")
-    _add_sweep_options(budget, CONTROLLERS, DEFAULT_SETS["budget"])
+    _add_sweep_options(budget, PAPER_CONTROLLERS, DEFAULT_SETS["budget"])
     suite = commands.add_parser(
         "suite", help="any registered Gymnasium ids: the defaults and zoo entries against PPO and SAC"
     )

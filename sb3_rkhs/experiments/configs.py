@@ -15,13 +15,14 @@ the command line as ``algo:set``:
 - ``defaults``: the constructor's defaults (only the policy, the env and the seed).
 
 Where a set's file has no entry for the env (:func:`resolve_config`): the package's comparators
-take the ``rkhs_ac`` entry of the same set with the comparator's policy and centre budget (the
-paper's fairness: the same kernel, budget, episodes and line search); PPO and SAC take rl_zoo3's
+take the reference entry of the same set (:data:`BUDGET_ALGOS`: ``rkhs2``'s in the paper set,
+``rkhs_ac``'s otherwise) with the comparator's policy and centre budget (the paper's fairness: the
+same kernel, budget, episodes and line search); PPO and SAC take rl_zoo3's
 tuned entry for the env or for the most similar task (:data:`ZOO_SIMILAR_TASK`), else SB3's
 defaults.
 
-Every algorithm gets the same env-step budget on an env: ``--timesteps`` or the ``rkhs_ac``
-entry's ``n_timesteps`` in the set's folder (the ``zoo`` folder for the ``defaults`` set).
+Every algorithm gets the same env-step budget on an env: ``--timesteps`` or the reference entry's
+``n_timesteps`` in the set's folder (the ``zoo`` folder for the ``defaults`` set).
 """
 
 import ast
@@ -44,8 +45,11 @@ ENVS: dict[str, str] = {
     "quadcopter": "rkhs/Quadcopter-v0",
 }
 
-#: the paper's five controllers, in its order
-CONTROLLERS: tuple[str, ...] = ("rkhs_ac", "para", "nat", "parac", "rkhs1")
+#: the paper's five controllers, in its order (RKHS2 is its Algorithm 1, PaperRKHSActorCritic)
+PAPER_CONTROLLERS: tuple[str, ...] = ("rkhs2", "para", "nat", "parac", "rkhs1")
+
+#: every controller of the package: the default learner (RKHSActorCritic) and the paper's five
+CONTROLLERS: tuple[str, ...] = ("rkhs_ac", *PAPER_CONTROLLERS)
 
 #: SB3 algorithms raced against the controllers
 BASELINES: tuple[str, ...] = ("ppo", "sac")
@@ -58,6 +62,7 @@ ALL_ALGOS: tuple[str, ...] = CONTROLLERS + BASELINES
 #: ``n_centres`` a policy option (in ``policy_kwargs``)
 CENTRE_PARAMETER: dict[str, str] = {
     "rkhs_ac": "max_centres",
+    "rkhs2": "max_centres",
     "rkhs1": "max_centres",
     "para": "policy_kwargs.n_centres",
     "nat": "policy_kwargs.n_centres",
@@ -81,8 +86,9 @@ ZOO_SIMILAR_TASK: dict[str, str] = {
     "Swimmer-v5": "Swimmer-v4",
 }
 
-#: the reference algorithm whose config entry sets each env's env-step budget
-BUDGET_ALGO = "rkhs_ac"
+#: the reference algorithm of each config set: its entry sets each env's env-step budget, and the
+#: comparators without an entry of their own take its entry (the paper's set: the paper's learner)
+BUDGET_ALGOS: dict[str, str] = {"zoo": "rkhs_ac", "defaults": "rkhs_ac", "paper": "rkhs2"}
 
 #: the keys of a zoo entry that configure the run, not the algorithm's constructor
 ZOO_KEYS = ("n_timesteps", "n_envs", "env_kwargs", "normalize", "env_wrapper", "callback", "monitor_kwargs", "policy")
@@ -293,8 +299,8 @@ def set_folder(config_dir: Path, config_set: str) -> Path | None:
 
 
 def env_budget(env_id: str, config_dir: Path, config_set: str = "zoo") -> int:
-    """The env-step budget of an env: the ``n_timesteps`` of its ``rkhs_ac`` entry in the set's
-    folder (the ``zoo`` folder for the ``defaults`` set).
+    """The env-step budget of an env: the ``n_timesteps`` of the set's reference entry
+    (:data:`BUDGET_ALGOS`) in the set's folder (the ``zoo`` folder for the ``defaults`` set).
 
     :param env_id: Gymnasium id
     :param config_dir: the config folder
@@ -302,7 +308,7 @@ def env_budget(env_id: str, config_dir: Path, config_set: str = "zoo") -> int:
     """
     folder = set_folder(config_dir, config_set) or set_folder(config_dir, "zoo")
     assert folder is not None
-    path = folder / f"{BUDGET_ALGO}.yml"
+    path = folder / f"{BUDGET_ALGOS[config_set]}.yml"
     entries = load_entries(path)
     if env_id not in entries:
         raise ValueError(f"{path} has no entry for {env_id} to take the env-step budget from; pass --timesteps")
@@ -371,7 +377,7 @@ def _set_entry(algo: str, env_id: str, folder: Path, config_set: str) -> tuple[d
         return copy.deepcopy(own[env_id]), f"{display_path(own_path)}[{env_id}]"
     if algo not in CONTROLLERS:
         return _zoo_baseline_entry(algo, env_id)
-    reference_path = folder / f"{BUDGET_ALGO}.yml"
+    reference_path = folder / f"{BUDGET_ALGOS[config_set]}.yml"
     reference = load_entries(reference_path)
     if env_id not in reference:
         raise ValueError(

@@ -2,19 +2,19 @@
 
 - **Para** (:class:`ParametricActorCritic`): h(s) = Σ_i w_i κ(s, c_i) with n fixed centres and the
   Euclidean gradient in W, ∇_W J ≈ (1/N) Σ_t Â_t φ(s_t) (Σ⁻¹(a_t − h(s_t)))ᵀ.
-- **Nat** (``natural=True``, :class:`NaturalActorCritic`): the natural gradient F⁻¹∇ with the
+- **Nat** (:class:`NaturalActorCritic`): the natural gradient F⁻¹∇ with the
   Fisher matrix of the Gaussian policy in θ, F = E_s[J(s)ᵀ Σ⁻¹ J(s)] (J the mean's Jacobian in θ),
   which for the weights alone is F = E[φφᵀ] ⊗ Σ⁻¹. E_s is the batch's empirical state
   distribution, E_a is exact. A ridge ``fisher_ridge`` × mean(diag F) is added before the Cholesky
   solve (relative, so it keeps its meaning as σ decays and Σ⁻¹ grows).
-- **ParaC** (``adapt_centres=True``, :class:`ParametricCentresActorCritic`): the centres move by
+- **ParaC** (:class:`ParametricCentresActorCritic`): the centres move by
   their Euclidean gradient too, ∂h/∂c_i = w_i κ(s, c_i) Λ⁻¹(s − c_i) for the RBF (Λ = diag(b²));
   the compatible features then include the centre parameters' features, and the initial weights
   are random (``init_scale``), since with W = 0 the centre gradient vanishes; with centres from
   the first batch they start at 0 (see :meth:`ParametricActorCritic._setup_model`).
 
-Everything else (rollouts, returns, baseline, compatible critic, step-size selection, σ schedule,
-logging, save/load) is :class:`~sb3_rkhs.common.base.BaseKernelActorCritic`'s.
+Everything else (rollouts, returns, baseline, compatible critic, step rules, σ rules, logging,
+save/load) is the paper's loop, :class:`~sb3_rkhs.common.compatible.CompatibleActorCritic`.
 
 The alternative natural gradient, the compatible critic's weights (Kakade 2001), is the loop's
 ``gradient="natural"``: with these features it is Σ_t β_t J(s_t)ᵀ Σ^{-1/2}(a_t − h(s_t)).
@@ -24,14 +24,17 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-import torch as th
 from scipy.linalg import cho_factor, cho_solve
-from stable_baselines3.common.type_aliases import GymEnv, Schedule
 
-from sb3_rkhs.common.gaussian import GaussianKernelActorCritic, IncrementBasis
+from sb3_rkhs.common.gaussian import GaussianActorCritic
+from sb3_rkhs.common.hyperparameters import Hyperparameter
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.validation import check_positive
 from sb3_rkhs.comparators.parametric.policies import ParametricPolicy
+
+FISHER_RIDGE = Hyperparameter(
+    "fisher_ridge", 1e-2, "ridge of the Fisher matrix, relative to the mean of its diagonal", float
+)
 
 #: ParaC's default ``init_scale`` (initial weights' std in action half-ranges): with W = 0 the centre gradient vanishes
 ADAPTED_INIT_SCALE = 0.1
@@ -54,182 +57,30 @@ class ParametricDirection:
         return np.concatenate(parts)
 
 
-class ParametricActorCritic(GaussianKernelActorCritic):
-    """Compatible actor-critic with a parametric kernel-network mean (the paper's Para, Nat and ParaC).
+class ParametricActorCritic(GaussianActorCritic):
+    """The paper's Para: compatible actor-critic with a parametric kernel-network mean and the Euclidean gradient.
 
     What the policy *is* goes in ``policy_kwargs`` (see
     :class:`~sb3_rkhs.comparators.parametric.policies.ParametricPolicy`): the number of centres
     ``n_centres`` (the parametric budget, which ``max_centres`` caps for the RKHS methods), their
     placement ``centres``, the initial weights' scale ``init_scale``, the kernel options (resolved
     by the same code as RKHSActorCritic's, so that the same options give the same κ) and
-    ``sigma_init``. How it learns is this constructor's: the shared loop's arguments (the same
-    samples per iteration and line-search grid as RKHSActorCritic's, paper §4) and the three below.
-
-    :param policy: ``"ParametricPolicy"`` or the class
-    :param env: the environment (Box observations and a bounded Box action space)
-    :param gamma: discount factor γ in (0, 1]
-    :param n_steps: env steps per env per batch, as PPO collects them (episodes cross batches, a cut
-        one is bootstrapped with V); ``"auto"``: batches of about
-        min(1024, max(256, budget // 40)) steps over all envs for a learn() call of ``budget``
-        steps, evened out to fill the budget; None: batches of n_episodes whole episodes
-    :param n_episodes: whole episodes collected per iteration
-    :param advantage: ``"gae"`` (GAE(λ) from a kernel value function fitted on its own) or
-        ``"returns"`` (the paper's returns-to-go, regressed jointly by the kernel baseline and the
-        compatible critic)
-    :param gae_lambda: λ of GAE(λ)
-    :param normalize_advantage: scale the advantages to zero mean and unit variance over the batch
-        before the trust-region steps
-    :param value_centres: the GAE value function is kernel ridge regression on this many of the
-        batch's states (subset of regressors) plus a linear part
-    :param value_ridge: ridge of the GAE value function's kernel regression, relative to the standardised targets
-    :param step_size: ``"importance"``, ``"line_search"`` or a fixed step in action half-ranges
-    :param n_epochs: the most natural steps per batch with ``step_size="trust_region"``
-    :param step_kl: the KL of each natural step of the trust region (mean over the batch's states)
-    :param target_kl: the trust region: the natural steps stop before the KL from the batch's policy exceeds it
-    :param clip_range: the trust-region steps ignore the samples whose importance weight left [1 −
-        clip_range, 1 + clip_range] in the direction of their advantage (PPO's clipping)
-    :param grad_ridge: ridge of the natural-gradient regression of the trust-region steps, relative
-        to its features' scale
-    :param n_step_candidates: size of the line-search grid
-    :param line_search_episodes: episodes per candidate with ``step_size="line_search"``
-    :param line_search_deterministic: score rollout candidates with their mean action (True) or by sampling
-    :param min_ess_fraction: ESS floor of the importance line search, as a fraction of the episodes
-    :param sigma_mode: ``"decay"``, ``"schedule"`` or ``"gradient"``
-    :param sigma_schedule: σ schedule of ``sigma_mode="schedule"``
-    :param sigma_decay: multiplicative σ decay per iteration
-    :param sigma_min: floor of σ as a fraction of the half-range
-    :param sigma_lr: step on log σ in ``"gradient"`` mode
-    :param baseline: ``"kernel"``, ``"constant"`` or ``"none"``
-    :param critic: ``"ridge"`` or ``"kmp"``
-    :param critic_ridge: ridge of the critic fit
-    :param critic_max_centres: budget of points of the KMP critic
-    :param critic_max_points: the critic is fitted on at most this many of the batch's steps (a subset
-        drawn without replacement beyond it), so that its Gram matrices stay bounded
-    :param gradient: ``"vanilla"`` or ``"natural"`` (the compatible critic's weights)
-    :param bootstrap_truncated: bootstrap returns with V where an episode is truncated
-    :param natural: take the natural gradient F⁻¹∇ (Nat) instead of the Euclidean one
-    :param fisher_ridge: ridge of the Fisher matrix, relative to the mean of its diagonal
-    :param adapt_centres: move the centres by their gradient too (ParaC); unless ``policy_kwargs``
-        says otherwise, the weights then start random with ``init_scale=0.1`` (with W = 0 the
-        centre gradient vanishes), except with centres from the first batch, where they start at 0
-        (see :meth:`_setup_model`)
-    :param n_threads: BLAS threads used during ``learn``
-    :param policy_kwargs: keyword arguments of :class:`~sb3_rkhs.comparators.parametric.policies.ParametricPolicy`
-    :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``
-    :param tensorboard_log: TensorBoard log folder
-    :param seed: random seed
-    :param verbose: 0 none, 1 training information, 2 debug
-    :param device: torch device (unused by the numerics)
-    :param _init_setup_model: whether to build the policy at construction
-
-    The loop's parameters are documented in full in :class:`~sb3_rkhs.common.base.BaseKernelActorCritic`.
+    ``sigma_init``. How it learns is the paper's loop, with the same samples per iteration and
+    line-search grid as PaperRKHSActorCritic's (paper §4).
     """
 
     policy_aliases: ClassVar[dict[str, type]] = {"ParametricPolicy": ParametricPolicy}
     policy: ParametricPolicy
 
-    def __init__(
-        self,
-        policy: str | type[ParametricPolicy],
-        env: GymEnv | str | None,
-        gamma: float = 0.99,
-        n_steps: int | str | None = None,
-        n_episodes: int | None = 10,
-        advantage: str = "returns",
-        gae_lambda: float = 0.95,
-        normalize_advantage: bool = True,
-        value_centres: int = 300,
-        value_ridge: float = 1e-3,
-        step_size: str | float | Schedule = "importance",
-        n_epochs: int = 10,
-        step_kl: float = 0.01,
-        target_kl: float = 0.05,
-        clip_range: float | Schedule = 0.2,
-        grad_ridge: float = 1e-3,
-        n_step_candidates: int = 50,
-        line_search_episodes: int = 1,
-        line_search_deterministic: bool = True,
-        min_ess_fraction: float = 0.3,
-        sigma_mode: str = "decay",
-        sigma_schedule: float | str | Schedule | None = None,
-        sigma_decay: float = 0.93,
-        sigma_min: float = 0.02,
-        sigma_lr: float = 0.1,
-        baseline: str = "kernel",
-        critic: str = "ridge",
-        critic_ridge: float = 0.1,
-        critic_max_centres: int = 200,
-        critic_max_points: int = 4000,
-        gradient: str = "vanilla",
-        bootstrap_truncated: bool = True,
-        natural: bool = False,
-        fisher_ridge: float = 1e-2,
-        adapt_centres: bool = False,
-        n_threads: int | None = 1,
-        policy_kwargs: dict[str, Any] | None = None,
-        stats_window_size: int = 100,
-        tensorboard_log: str | None = None,
-        seed: int | None = None,
-        verbose: int = 0,
-        device: th.device | str = "cpu",
-        _init_setup_model: bool = True,
-    ) -> None:
-        super().__init__(
-            policy,
-            env,
-            gamma=gamma,
-            n_steps=n_steps,
-            n_episodes=n_episodes,
-            advantage=advantage,
-            gae_lambda=gae_lambda,
-            normalize_advantage=normalize_advantage,
-            value_centres=value_centres,
-            value_ridge=value_ridge,
-            step_size=step_size,
-            n_epochs=n_epochs,
-            step_kl=step_kl,
-            target_kl=target_kl,
-            clip_range=clip_range,
-            grad_ridge=grad_ridge,
-            n_step_candidates=n_step_candidates,
-            line_search_episodes=line_search_episodes,
-            line_search_deterministic=line_search_deterministic,
-            min_ess_fraction=min_ess_fraction,
-            sigma_mode=sigma_mode,
-            sigma_schedule=sigma_schedule,
-            sigma_decay=sigma_decay,
-            sigma_min=sigma_min,
-            sigma_lr=sigma_lr,
-            baseline=baseline,
-            critic=critic,
-            critic_ridge=critic_ridge,
-            critic_max_centres=critic_max_centres,
-            critic_max_points=critic_max_points,
-            gradient=gradient,
-            bootstrap_truncated=bootstrap_truncated,
-            n_threads=n_threads,
-            policy_kwargs=policy_kwargs,
-            stats_window_size=stats_window_size,
-            tensorboard_log=tensorboard_log,
-            seed=seed,
-            verbose=verbose,
-            device=device,
-            _init_setup_model=False,
-        )
-        self.natural = natural
-        self.fisher_ridge = fisher_ridge
-        self.adapt_centres = adapt_centres
-        if _init_setup_model:
-            self._setup_model()
+    #: take the natural gradient F⁻¹∇ instead of the Euclidean one (Nat)
+    natural: ClassVar[bool] = False
+    #: move the centres by their gradient too (ParaC)
+    adapt_centres: ClassVar[bool] = False
+    #: the Fisher matrix's ridge (a hyperparameter of the natural-gradient controller only)
+    fisher_ridge: float
 
     def _validate_hyperparameters(self) -> None:
         super()._validate_hyperparameters()
-        for name in ("natural", "adapt_centres"):
-            if not isinstance(getattr(self, name), (bool, np.bool_)):
-                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
-        check_positive("fisher_ridge", self.fisher_ridge)
-        if self.step_size == "trust_region" and self.adapt_centres:
-            raise ValueError("the trust region moves the weights of fixed centres: it cannot adapt the centres (ParaC)")
         if self.natural and self.gradient == "natural":
             raise ValueError(
                 "natural=True preconditions the vanilla gradient by F⁻¹; gradient='natural' uses the critic's "
@@ -361,212 +212,33 @@ class ParametricActorCritic(GaussianKernelActorCritic):
             return super()._candidate_log_ratios(batch, direction, steps)
         return self._log_ratios_by_evaluation(batch, direction, steps)
 
-    def _increment_basis(self, batch: EpisodeBatch) -> IncrementBasis:
-        """The trust region moves the weights W: Φ = κ(S, C), with the Euclidean penalty (R = I)."""
-        features = self.policy.features(batch.observations)
-        return IncrementBasis(features, np.eye(features.shape[1]))
-
-    def _increment_direction(self, basis: IncrementBasis, coefficients: np.ndarray) -> ParametricDirection:
-        return ParametricDirection(coefficients)
-
     def _log_update(self, direction: ParametricDirection) -> None:
         self.logger.record("train/grad_norm", float(np.linalg.norm(direction.vector())))
         self.logger.record("train/weight_norm", float(np.linalg.norm(self.policy.weights)))
 
 
 class NaturalActorCritic(ParametricActorCritic):
-    """The paper's Nat: :class:`ParametricActorCritic` with ``natural=True`` by default (F⁻¹∇, §3.3).
+    """The paper's Nat: :class:`ParametricActorCritic` with the natural gradient F⁻¹∇ (§3.3).
 
-    The parameters are :class:`ParametricActorCritic`'s, with ``natural=True``.
+    F = E_s[J(s)ᵀ Σ⁻¹ J(s)] is the Fisher matrix of the Gaussian policy in the weights, with a ridge of
+    ``fisher_ridge`` times the mean of its diagonal.
     """
 
-    def __init__(
-        self,
-        policy: str | type[ParametricPolicy],
-        env: GymEnv | str | None,
-        gamma: float = 0.99,
-        n_steps: int | str | None = None,
-        n_episodes: int | None = 10,
-        advantage: str = "returns",
-        gae_lambda: float = 0.95,
-        normalize_advantage: bool = True,
-        value_centres: int = 300,
-        value_ridge: float = 1e-3,
-        step_size: str | float | Schedule = "importance",
-        n_epochs: int = 10,
-        step_kl: float = 0.01,
-        target_kl: float = 0.05,
-        clip_range: float | Schedule = 0.2,
-        grad_ridge: float = 1e-3,
-        n_step_candidates: int = 50,
-        line_search_episodes: int = 1,
-        line_search_deterministic: bool = True,
-        min_ess_fraction: float = 0.3,
-        sigma_mode: str = "decay",
-        sigma_schedule: float | str | Schedule | None = None,
-        sigma_decay: float = 0.93,
-        sigma_min: float = 0.02,
-        sigma_lr: float = 0.1,
-        baseline: str = "kernel",
-        critic: str = "ridge",
-        critic_ridge: float = 0.1,
-        critic_max_centres: int = 200,
-        critic_max_points: int = 4000,
-        gradient: str = "vanilla",
-        bootstrap_truncated: bool = True,
-        natural: bool = True,
-        fisher_ridge: float = 1e-2,
-        adapt_centres: bool = False,
-        n_threads: int | None = 1,
-        policy_kwargs: dict[str, Any] | None = None,
-        stats_window_size: int = 100,
-        tensorboard_log: str | None = None,
-        seed: int | None = None,
-        verbose: int = 0,
-        device: th.device | str = "cpu",
-        _init_setup_model: bool = True,
-    ) -> None:
-        super().__init__(
-            policy,
-            env,
-            gamma=gamma,
-            n_steps=n_steps,
-            n_episodes=n_episodes,
-            advantage=advantage,
-            gae_lambda=gae_lambda,
-            normalize_advantage=normalize_advantage,
-            value_centres=value_centres,
-            value_ridge=value_ridge,
-            step_size=step_size,
-            n_epochs=n_epochs,
-            step_kl=step_kl,
-            target_kl=target_kl,
-            clip_range=clip_range,
-            grad_ridge=grad_ridge,
-            n_step_candidates=n_step_candidates,
-            line_search_episodes=line_search_episodes,
-            line_search_deterministic=line_search_deterministic,
-            min_ess_fraction=min_ess_fraction,
-            sigma_mode=sigma_mode,
-            sigma_schedule=sigma_schedule,
-            sigma_decay=sigma_decay,
-            sigma_min=sigma_min,
-            sigma_lr=sigma_lr,
-            baseline=baseline,
-            critic=critic,
-            critic_ridge=critic_ridge,
-            critic_max_centres=critic_max_centres,
-            critic_max_points=critic_max_points,
-            gradient=gradient,
-            bootstrap_truncated=bootstrap_truncated,
-            natural=natural,
-            fisher_ridge=fisher_ridge,
-            adapt_centres=adapt_centres,
-            n_threads=n_threads,
-            policy_kwargs=policy_kwargs,
-            stats_window_size=stats_window_size,
-            tensorboard_log=tensorboard_log,
-            seed=seed,
-            verbose=verbose,
-            device=device,
-            _init_setup_model=_init_setup_model,
-        )
+    natural = True
+    hyperparameters = (*ParametricActorCritic.hyperparameters, FISHER_RIDGE)
+    fisher_ridge: float
+
+    def _validate_hyperparameters(self) -> None:
+        super()._validate_hyperparameters()
+        check_positive("fisher_ridge", self.fisher_ridge)
 
 
 class ParametricCentresActorCritic(ParametricActorCritic):
-    """The paper's ParaC: :class:`ParametricActorCritic` with ``adapt_centres=True`` by default (§3.1).
+    """The paper's ParaC: :class:`ParametricActorCritic` that moves the centres by their gradient too (§3.1).
 
-    The parameters are :class:`ParametricActorCritic`'s, with ``adapt_centres=True``.
+    Unless ``policy_kwargs`` says otherwise, the weights start random with ``init_scale=0.1`` (with
+    W = 0 the centre gradient vanishes), except with centres from the first batch, where they start
+    at 0 (see :meth:`ParametricActorCritic._setup_model`).
     """
 
-    def __init__(
-        self,
-        policy: str | type[ParametricPolicy],
-        env: GymEnv | str | None,
-        gamma: float = 0.99,
-        n_steps: int | str | None = None,
-        n_episodes: int | None = 10,
-        advantage: str = "returns",
-        gae_lambda: float = 0.95,
-        normalize_advantage: bool = True,
-        value_centres: int = 300,
-        value_ridge: float = 1e-3,
-        step_size: str | float | Schedule = "importance",
-        n_epochs: int = 10,
-        step_kl: float = 0.01,
-        target_kl: float = 0.05,
-        clip_range: float | Schedule = 0.2,
-        grad_ridge: float = 1e-3,
-        n_step_candidates: int = 50,
-        line_search_episodes: int = 1,
-        line_search_deterministic: bool = True,
-        min_ess_fraction: float = 0.3,
-        sigma_mode: str = "decay",
-        sigma_schedule: float | str | Schedule | None = None,
-        sigma_decay: float = 0.93,
-        sigma_min: float = 0.02,
-        sigma_lr: float = 0.1,
-        baseline: str = "kernel",
-        critic: str = "ridge",
-        critic_ridge: float = 0.1,
-        critic_max_centres: int = 200,
-        critic_max_points: int = 4000,
-        gradient: str = "vanilla",
-        bootstrap_truncated: bool = True,
-        natural: bool = False,
-        fisher_ridge: float = 1e-2,
-        adapt_centres: bool = True,
-        n_threads: int | None = 1,
-        policy_kwargs: dict[str, Any] | None = None,
-        stats_window_size: int = 100,
-        tensorboard_log: str | None = None,
-        seed: int | None = None,
-        verbose: int = 0,
-        device: th.device | str = "cpu",
-        _init_setup_model: bool = True,
-    ) -> None:
-        super().__init__(
-            policy,
-            env,
-            gamma=gamma,
-            n_steps=n_steps,
-            n_episodes=n_episodes,
-            advantage=advantage,
-            gae_lambda=gae_lambda,
-            normalize_advantage=normalize_advantage,
-            value_centres=value_centres,
-            value_ridge=value_ridge,
-            step_size=step_size,
-            n_epochs=n_epochs,
-            step_kl=step_kl,
-            target_kl=target_kl,
-            clip_range=clip_range,
-            grad_ridge=grad_ridge,
-            n_step_candidates=n_step_candidates,
-            line_search_episodes=line_search_episodes,
-            line_search_deterministic=line_search_deterministic,
-            min_ess_fraction=min_ess_fraction,
-            sigma_mode=sigma_mode,
-            sigma_schedule=sigma_schedule,
-            sigma_decay=sigma_decay,
-            sigma_min=sigma_min,
-            sigma_lr=sigma_lr,
-            baseline=baseline,
-            critic=critic,
-            critic_ridge=critic_ridge,
-            critic_max_centres=critic_max_centres,
-            critic_max_points=critic_max_points,
-            gradient=gradient,
-            bootstrap_truncated=bootstrap_truncated,
-            natural=natural,
-            fisher_ridge=fisher_ridge,
-            adapt_centres=adapt_centres,
-            n_threads=n_threads,
-            policy_kwargs=policy_kwargs,
-            stats_window_size=stats_window_size,
-            tensorboard_log=tensorboard_log,
-            seed=seed,
-            verbose=verbose,
-            device=device,
-            _init_setup_model=_init_setup_model,
-        )
+    adapt_centres = True

@@ -23,8 +23,6 @@
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
-  n_steps: null      # whole episodes (n_episodes), the paper's batches
-  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
   gradient: vanilla
   sigma_mode: decay
   tolerance: 1.0e-4
@@ -49,8 +47,6 @@ rkhs/Toy-v0:
 rkhs/MountainCar-v0:
   n_timesteps: 200000
   policy: 'RKHSPolicy'
-  n_steps: null      # whole episodes (n_episodes), the paper's batches
-  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
   gradient: vanilla
   sigma_mode: decay
   max_centres: 50
@@ -75,8 +71,6 @@ rkhs/MountainCar-v0:
 rkhs/PendulumSwingup-v0:
   n_timesteps: 1000000
   policy: 'RKHSPolicy'
-  n_steps: null      # whole episodes (n_episodes), the paper's batches
-  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
   gradient: vanilla
   sigma_mode: decay
   max_centres: 100
@@ -99,8 +93,6 @@ rkhs/PendulumSwingup-v0:
 rkhs/Quadcopter-v0:
   n_timesteps: 30000  # the race's budget (SAC takes about 12 minutes per run here)
   policy: 'RKHSPolicy'
-  n_steps: null      # whole episodes (n_episodes), the paper's batches
-  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
   gradient: vanilla
   sigma_mode: decay
   max_centres: 100
@@ -123,8 +115,6 @@ rkhs/Quadcopter-v0:
 Pendulum-v1:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
-  n_steps: null      # whole episodes (n_episodes), the paper's batches
-  advantage: returns  # returns-to-go regressed jointly by the baseline and the compatible critic
   gradient: vanilla
   sigma_mode: decay
   max_centres: 100
