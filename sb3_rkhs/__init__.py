@@ -29,6 +29,7 @@ from sb3_rkhs.comparators import (
 from sb3_rkhs.paper_rkhs_ac import PaperRKHSActorCritic
 from sb3_rkhs.rkhs_ac import RKHSActorCritic, RKHSPolicy
 from sb3_rkhs.rkhs_ac.rkhs_ac import PAPER_SETTINGS
+from sb3_rkhs.rkhs_sac import RKHSSAC, RKHSSACPolicy
 
 __version__ = "0.1.0"
 
@@ -36,6 +37,7 @@ __version__ = "0.1.0"
 ALGOS: dict[str, type[BaseAlgorithm]] = {
     "rkhs_ac": RKHSActorCritic,
     "rkhs2": PaperRKHSActorCritic,
+    "rkhs_sac": RKHSSAC,
     "para": ParametricActorCritic,
     "nat": NaturalActorCritic,
     "parac": ParametricCentresActorCritic,
@@ -45,6 +47,7 @@ ALGOS: dict[str, type[BaseAlgorithm]] = {
 __all__ = [
     "ALGOS",
     "PAPER_SETTINGS",
+    "RKHSSAC",
     "ExpFamilyPolicy",
     "ExpFamilyRKHSActorCritic",
     "NaturalActorCritic",
@@ -54,5 +57,6 @@ __all__ = [
     "ParametricPolicy",
     "RKHSActorCritic",
     "RKHSPolicy",
+    "RKHSSACPolicy",
     "__version__",
 ]

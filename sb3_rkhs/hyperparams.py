@@ -158,10 +158,58 @@ def _convert_parametric_trial(params: dict[str, Any]) -> dict[str, Any]:
     return convert_parametric_params({**params, "max_centres": params["n_centres"]})
 
 
+def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
+    """Turn raw sampled values into RKHSSAC keyword arguments.
+
+    :param sampled: the values named as in :func:`sample_rkhs_sac_params` (``trial.params``)
+    """
+    return {
+        "policy_kwargs": {
+            "bandwidth_scale": float(sampled["bandwidth_scale"]),
+            "sigma_init": float(sampled["sigma_init"]),
+        },
+        "gamma": 1.0 - float(sampled["one_minus_gamma"]),
+        "learning_rate": float(sampled["learning_rate"]),
+        "actor_lr": float(sampled["actor_lr"]),
+        "max_centres": int(sampled["max_centres"]),
+        "centre_interval": int(sampled["centre_interval"]),
+        "batch_size": int(sampled["batch_size"]),
+        "learning_starts": int(sampled["learning_starts"]),
+    }
+
+
+def sample_rkhs_sac_params(
+    trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
+) -> dict[str, Any]:
+    """Sample RKHSSAC's hyperparameters: γ, the critics' and the actor's steps, the dictionary's budget
+    and growth, the minibatch, the random warm-up, the bandwidth scale and the initial σ.
+
+    :param trial: the Optuna trial
+    :param n_actions: action dimension (unused; part of rl_zoo3's sampler signature)
+    :param n_envs: number of training envs (unused)
+    :param additional_args: rl_zoo3's extra arguments (unused; they concern HER replay buffers)
+    :return: keyword arguments for the constructor
+    """
+    sampled = {
+        "one_minus_gamma": trial.suggest_float("one_minus_gamma", 0.002, 0.1, log=True),
+        "learning_rate": trial.suggest_float("learning_rate", 1e-4, 3e-3, log=True),
+        "actor_lr": trial.suggest_float("actor_lr", 3e-4, 3e-2, log=True),
+        "max_centres": trial.suggest_categorical("max_centres", [100, 250, 500, 1000]),
+        "centre_interval": trial.suggest_categorical("centre_interval", [1, 5, 20, 100]),
+        "batch_size": trial.suggest_categorical("batch_size", [64, 128, 256, 512]),
+        "learning_starts": trial.suggest_categorical("learning_starts", [100, 1000, 5000]),
+        "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
+        "sigma_init": trial.suggest_float("sigma_init", 0.1, 2.0, log=True),
+    }
+    trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
+    return convert_rkhs_sac_params(sampled)
+
+
 #: zoo key -> (sampler, converter); comparators add one line each
 SAMPLERS: dict[str, tuple[Callable[..., dict[str, Any]], Callable[[dict[str, Any]], dict[str, Any]]]] = {
     "rkhs_ac": (sample_rkhs_ac_params, convert_rkhs_ac_params),
     "rkhs2": (sample_loop_params, convert_loop_params),
+    "rkhs_sac": (sample_rkhs_sac_params, convert_rkhs_sac_params),
     "para": (sample_parametric_params, _convert_parametric_trial),
     "nat": (sample_parametric_params, _convert_parametric_trial),
     "parac": (sample_parametric_params, _convert_parametric_trial),

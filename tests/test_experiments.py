@@ -333,7 +333,7 @@ def test_bad_names_list_the_valid_ones(capsys):
     assert resolve_env("Pendulum-v1") == "Pendulum-v1"
     with pytest.raises(ValueError, match="unknown config set 'tuned'"):
         resolve_algos(["rkhs_ac:tuned"])
-    with pytest.raises(ValueError, match="valid: rkhs_ac, rkhs2, para, nat, parac, rkhs1, ppo, sac"):
+    with pytest.raises(ValueError, match="valid: rkhs_ac, rkhs2, para, nat, parac, rkhs1, rkhs_sac, ppo, sac"):
         resolve_algos(["rkhs_ac", "dqn"])
     with pytest.raises(SystemExit) as exit_info:
         cli.main(["paper", "--envs", "toy,cartpole", "--seeds", "1"])

@@ -15,24 +15,18 @@ from stable_baselines3.common.type_aliases import GymEnv
 
 from sb3_rkhs.common.policies import PolicyStateError
 
-SelfKernelPersistence = TypeVar("SelfKernelPersistence", bound="KernelPersistence")
+SelfClearLoadErrors = TypeVar("SelfClearLoadErrors", bound="ClearLoadErrors")
 
 #: the attributes that hold a learner's parts: built from the hyperparameters by ``_build_parts``
 PARTS = ("_collector", "_estimator", "_step_rule", "_exploration")
 
 
-class KernelPersistence(BaseAlgorithm):
-    """SB3's save and load for an algorithm whose policy is a numpy object with a torch state dict."""
-
-    policy: Any
-
-    def _excluded_save_params(self) -> list[str]:
-        """SB3's exclusions and the learner's parts (rebuilt from its hyperparameters on load)."""
-        return [*super()._excluded_save_params(), *PARTS]
+class ClearLoadErrors(BaseAlgorithm):
+    """SB3's ``load``, with a ValueError that says what is wrong with a file that does not fit."""
 
     @classmethod
     def load(
-        cls: type[SelfKernelPersistence],
+        cls: type[SelfClearLoadErrors],
         path: str | pathlib.Path | io.BufferedIOBase,
         env: GymEnv | None = None,
         device: th.device | str = "auto",
@@ -40,7 +34,7 @@ class KernelPersistence(BaseAlgorithm):
         print_system_info: bool = False,
         force_reset: bool = True,
         **kwargs: Any,
-    ) -> SelfKernelPersistence:
+    ) -> SelfClearLoadErrors:
         """Load a model saved by this algorithm (see ``BaseAlgorithm.load``).
 
         A file that is truncated, corrupt or saved by another algorithm raises a ValueError that
@@ -81,6 +75,16 @@ class KernelPersistence(BaseAlgorithm):
                 f"could not load a {cls.__name__} model from {path!r}: the file is truncated, corrupt or was not "
                 f"saved by {cls.__name__} ({type(exc).__name__}: {exc})"
             ) from exc
+
+
+class KernelPersistence(ClearLoadErrors):
+    """SB3's save and load for an algorithm whose policy is a numpy object with a torch state dict."""
+
+    policy: Any
+
+    def _excluded_save_params(self) -> list[str]:
+        """SB3's exclusions and the learner's parts (rebuilt from its hyperparameters on load)."""
+        return [*super()._excluded_save_params(), *PARTS]
 
     def set_parameters(
         self,

@@ -60,6 +60,38 @@ def check_box_spaces(observation_space: spaces.Space, action_space: spaces.Space
         )
 
 
+def check_observation(observation: Any, observation_space: spaces.Box) -> tuple[np.ndarray, bool]:
+    """Validate an observation or a batch of them for a policy on a 1-D Box.
+
+    :param observation: one observation of the space's shape, or a batch (n, *shape)
+    :param observation_space: the policy's observation space
+    :return: an (N, d) float64 array, and whether the input was a batch
+    """
+    if isinstance(observation, tuple) and len(observation) == 2 and isinstance(observation[1], dict):
+        raise ValueError(
+            "predict() got a tuple (observation, info): the Gymnasium API env.reset() returns one; pass only "
+            "the observation (obs, info = env.reset(); model.predict(obs)). A VecEnv's reset() returns the "
+            "observation alone"
+        )
+    try:
+        obs = np.asarray(observation, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(
+            f"observation could not be converted to float64 ({exc}); expected an array of shape "
+            f"{observation_space.shape}"
+        ) from exc
+    shape = observation_space.shape
+    if obs.shape == shape:
+        batch, obs = False, obs[None, :]
+    elif obs.ndim == 2 and obs.shape[1:] == shape:
+        batch = True
+    else:
+        raise ValueError(f"observation has shape {obs.shape}, expected {shape} or (n_envs, {shape[0]})")
+    if not np.all(np.isfinite(obs)):
+        raise ValueError(f"observation contains NaN or inf: {observation}")
+    return obs, batch
+
+
 class BaseKernelPolicy(ABC):
     """A stochastic policy over a bounded Box action space, for the kernel actor-critic loop.
 
@@ -133,28 +165,12 @@ class BaseKernelPolicy(ABC):
 
     # ----------------------------------------------------------------- SB3 interface
     def check_observation(self, observation: Any) -> tuple[np.ndarray, bool]:
-        """Validate an observation or a batch of them.
+        """Validate an observation or a batch of them (see :func:`check_observation`).
 
         :param observation: one observation of the space's shape, or a batch (n, *shape)
         :return: an (N, d) float64 array, and whether the input was a batch
         """
-        try:
-            obs = np.asarray(observation, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(
-                f"observation could not be converted to float64 ({exc}); expected an array of shape "
-                f"{self.observation_space.shape}"
-            ) from exc
-        shape = self.observation_space.shape
-        if obs.shape == shape:
-            batch, obs = False, obs[None, :]
-        elif obs.ndim == 2 and obs.shape[1:] == shape:
-            batch = True
-        else:
-            raise ValueError(f"observation has shape {obs.shape}, expected {shape} or (n_envs, {shape[0]})")
-        if not np.all(np.isfinite(obs)):
-            raise ValueError(f"observation contains NaN or inf: {observation}")
-        return obs, batch
+        return check_observation(observation, self.observation_space)
 
     def predict(
         self,

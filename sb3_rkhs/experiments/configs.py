@@ -54,8 +54,11 @@ CONTROLLERS: tuple[str, ...] = ("rkhs_ac", *PAPER_CONTROLLERS)
 #: SB3 algorithms raced against the controllers
 BASELINES: tuple[str, ...] = ("ppo", "sac")
 
+#: the package's off-policy kernel learner (its configs are its own: it takes no comparator's entry)
+OFF_POLICY: tuple[str, ...] = ("rkhs_sac",)
+
 #: every algorithm key the runner knows
-ALL_ALGOS: tuple[str, ...] = CONTROLLERS + BASELINES
+ALL_ALGOS: tuple[str, ...] = CONTROLLERS + OFF_POLICY + BASELINES
 
 #: where each controller's centre budget lives (Figure 5 sweeps it): the RKHS methods' KMP budget
 #: ``max_centres`` is a constructor argument, the parametric controllers' number of centres
@@ -358,7 +361,8 @@ def resolve_config(
     folder = set_folder(config_dir, config_set)
     if folder is None:
         cls = algorithm_class(algo)
-        hyperparams: dict[str, Any] = {"policy": next(iter(cls.policy_aliases)) if algo in CONTROLLERS else "MlpPolicy"}
+        policy = "MlpPolicy" if "MlpPolicy" in cls.policy_aliases else next(iter(cls.policy_aliases))
+        hyperparams: dict[str, Any] = {"policy": policy}
         source = f"{cls.__name__}'s constructor defaults"
     else:
         hyperparams, source = _set_entry(algo, env_id, folder, config_set)
@@ -375,6 +379,9 @@ def _set_entry(algo: str, env_id: str, folder: Path, config_set: str) -> tuple[d
     own = load_entries(own_path)
     if env_id in own:
         return copy.deepcopy(own[env_id]), f"{display_path(own_path)}[{env_id}]"
+    if algo in OFF_POLICY:
+        cls = algorithm_class(algo)
+        return {"policy": next(iter(cls.policy_aliases))}, f"{cls.__name__}'s defaults (no {own_path.name} entry)"
     if algo not in CONTROLLERS:
         return _zoo_baseline_entry(algo, env_id)
     reference_path = folder / f"{BUDGET_ALGOS[config_set]}.yml"

@@ -1,0 +1,387 @@
+"""The policy of RKHSSAC: a tanh-squashed Gaussian whose mean is a vector-valued RKHS function, and
+SAC's twin Q-networks.
+
+The actor's pre-squash mean is μ(s) = Σ_i κ(c_i, s) α_i + Wᵀ f(s): a kernel expansion on a bounded
+dictionary of centres C (at most ``max_centres``, taken from replay states) plus a linear part on
+the standardised states f(s) = [clip((s − m) / sd, ±5); 1], the same function class as
+RKHSActorCritic's mean. Its log-std is state-independent. Actions are a = tanh(μ(s) + σ ε) in
+[-1, 1], rescaled to the action box, as SB3's SAC acts.
+
+The kernel part is held in an orthonormal basis of the dictionary's span: with K_CC = L Lᵀ (an
+incremental Cholesky factor, so adding a centre changes no earlier coordinate), α = L⁻ᵀ θ and the
+RKHS norm of the kernel part is ‖θ‖. In these coordinates the Euclidean gradient of a loss of μ
+on a batch is the RKHS functional gradient (1/B) Σ_t K(s_t, ·) g_t projected onto the span of the
+dictionary: L⁻¹ κ(C, S) G / B. The actor computes it in numpy (no autograd); its arrays are torch
+parameters and buffers of fixed shape only so that SB3's save format, and torch's Adam, hold them.
+"""
+
+from typing import Any
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from scipy.linalg import solve_triangular
+from stable_baselines3.common.policies import BasePolicy, ContinuousCritic
+from stable_baselines3.common.preprocessing import get_action_dim
+from stable_baselines3.common.torch_layers import FlattenExtractor
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from torch import nn
+
+from sb3_rkhs.common.bandwidth import std_bandwidth
+from sb3_rkhs.common.critic import standardised_features
+from sb3_rkhs.common.policies import LOG_2PI, check_box_spaces, check_observation
+from sb3_rkhs.common.validation import check_int, check_positive
+from sb3_rkhs.kernels import KERNELS, ScalarKernel
+
+#: SB3's guard inside log(1 − tanh(u)²), so that the log-density stays finite where tanh saturates
+SQUASH_EPS = 1e-6
+#: the log-std is clipped to this range (SB3's SAC clips its state-dependent log-std to [-20, 2])
+LOG_STD_BOUNDS = (-5.0, 2.0)
+#: relative jitter on the dictionary's kernel diagonal; a candidate centre whose residual variance
+#: (κ(c, c) − ‖L⁻¹ κ(C, c)‖²) falls below it is linearly dependent on the dictionary and is not added
+DICTIONARY_JITTER = 1e-6
+#: the linear part's standardised states are clipped to ± this many standard deviations
+CLIP_OBSERVATIONS = 5.0
+
+
+def squash_log_det_gradient(a: np.ndarray) -> np.ndarray:
+    """∂/∂u of −Σ log(1 − tanh(u)² + ε) at a = tanh(u): 2a(1 − a²) / (1 − a² + ε), elementwise."""
+    one_minus = 1.0 - a * a
+    return 2.0 * a * one_minus / (one_minus + SQUASH_EPS)
+
+
+class KernelActor(nn.Module):
+    """The tanh-squashed Gaussian kernel policy (numpy numerics; torch tensors only hold the arrays).
+
+    :param obs_dim: dimension d of the states
+    :param action_dim: dimension m of the actions
+    :param max_centres: the dictionary's budget M
+    :param kernel: the scalar kernel κ (``"rbf"``, ``"laplacian"``, ``"matern32"``)
+    :param bandwidth_scale: multiplies the ``"std"`` bandwidth 0.5·√d·std of the states the
+        statistics are taken on
+    :param linear: add the linear part Wᵀ f(s)
+    :param sigma_init: the initial σ of the pre-squash Gaussian
+    """
+
+    centres: th.Tensor
+    chol: th.Tensor
+    bandwidth: th.Tensor
+    feature_mean: th.Tensor
+    feature_std: th.Tensor
+    n_centres_: th.Tensor
+    optimizer: th.optim.Optimizer
+
+    def __init__(
+        self,
+        obs_dim: int,
+        action_dim: int,
+        max_centres: int = 500,
+        kernel: str = "rbf",
+        bandwidth_scale: float = 1.0,
+        linear: bool = True,
+        sigma_init: float = 1.0,
+    ) -> None:
+        super().__init__()
+        if kernel not in KERNELS:
+            raise ValueError(f"unknown kernel {kernel!r}; expected one of {sorted(KERNELS)}")
+        self.obs_dim, self.action_dim = obs_dim, action_dim
+        self.max_centres = check_int("max_centres", max_centres, 1)
+        self.kernel_name = kernel
+        self.bandwidth_scale = check_positive("bandwidth_scale", bandwidth_scale)
+        if not isinstance(linear, (bool, np.bool_)):
+            raise ValueError(f"linear must be True or False, got {linear!r}")
+        self.linear = bool(linear)
+        self.sigma_init = check_positive("sigma_init", sigma_init)
+        m, d = action_dim, obs_dim
+        self.theta = nn.Parameter(th.zeros(max_centres, m, dtype=th.float64), requires_grad=False)
+        self.linear_weights = nn.Parameter(th.zeros(d + 1, m, dtype=th.float64), requires_grad=False)
+        self.log_std = nn.Parameter(th.full((m,), float(np.log(sigma_init)), dtype=th.float64), requires_grad=False)
+        for name, shape in (
+            ("centres", (max_centres, d)), ("chol", (max_centres, max_centres)), ("bandwidth", (d,)),
+            ("feature_mean", (d,)), ("feature_std", (d,)), ("n_centres_", (1,)),
+        ):  # fmt: skip
+            self.register_buffer(name, th.zeros(shape, dtype=th.float64))
+        self.feature_std.fill_(1.0)
+        self._kernel: ScalarKernel | None = None
+
+    # ----------------------------------------------------------------- numpy views of the arrays
+    def _np(self, name: str) -> np.ndarray:
+        return getattr(self, name).detach().numpy()
+
+    @property
+    def n_centres(self) -> int:
+        """The number of centres in the dictionary."""
+        return int(self.n_centres_[0])
+
+    @property
+    def initialized(self) -> bool:
+        """Whether the bandwidth and the state statistics have been taken (the first training step)."""
+        return bool(self._np("bandwidth")[0] > 0)
+
+    @property
+    def kernel(self) -> ScalarKernel:
+        """κ with the bandwidth taken on the first states (a RuntimeError before)."""
+        if not self.initialized:
+            raise RuntimeError("the kernel's bandwidth is taken on the first training batch; train first")
+        if self._kernel is None or not np.array_equal(self._kernel.bandwidth, self._np("bandwidth")):
+            self._kernel = ScalarKernel(self.kernel_name, self._np("bandwidth").copy())
+        return self._kernel
+
+    def centres_array(self) -> np.ndarray:
+        """(n, d) the dictionary's centres."""
+        return self._np("centres")[: self.n_centres]
+
+    def coefficients(self) -> np.ndarray:
+        """(n, m) α = L⁻ᵀ θ, the kernel part's coefficients on the centres."""
+        n = self.n_centres
+        if n == 0:
+            return np.zeros((0, self.action_dim))
+        return solve_triangular(self._np("chol")[:n, :n], self._np("theta")[:n], lower=True, trans="T")
+
+    def initialize(self, observations: np.ndarray) -> None:
+        """Take the bandwidth and the linear part's standardisation from states (no-op once taken).
+
+        :param observations: (N, d) states (the replay buffer's when training starts)
+        """
+        if self.initialized:
+            return
+        std = observations.std(axis=0)
+        self.feature_mean.copy_(th.from_numpy(observations.mean(axis=0)))
+        self.feature_std.copy_(th.from_numpy(np.where(std > 1e-8, std, 1.0)))
+        self.bandwidth.copy_(th.from_numpy(self.bandwidth_scale * std_bandwidth(std)))
+
+    def linear_features(self, observations: np.ndarray) -> np.ndarray:
+        """f(S), the (N, d + 1) features of the linear part."""
+        return standardised_features(observations, self._np("feature_mean"), self._np("feature_std"), CLIP_OBSERVATIONS)
+
+    # ----------------------------------------------------------------- the policy
+    def mean(self, observations: np.ndarray) -> np.ndarray:
+        """μ(S), the (N, m) pre-squash means (0 before the first training step)."""
+        values = np.zeros((observations.shape[0], self.action_dim))
+        if not self.initialized:
+            return values
+        if self.n_centres > 0:
+            values += self.kernel(observations, self.centres_array()) @ self.coefficients()
+        if self.linear:
+            values += self.linear_features(observations) @ self._np("linear_weights")
+        return values
+
+    def sample(
+        self, observations: np.ndarray, rng: np.random.Generator, mean: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Squashed actions and their log-densities on a batch.
+
+        :param observations: (N, d) states
+        :param rng: the generator of the noise
+        :param mean: μ(S), when already computed
+        :return: the (N, m) noise ε, the (N, m) actions a = tanh(μ + σ ε) and the (N,) log π(a|s)
+        """
+        mean = self.mean(observations) if mean is None else mean
+        noise = rng.standard_normal(mean.shape)
+        actions = np.tanh(mean + np.exp(self._np("log_std")) * noise)
+        return noise, actions, self.log_prob(noise, actions)
+
+    def log_prob(self, noise: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log π(a|s) of a = tanh(μ + σ ε): the Gaussian's log-density at ε minus Σ log(1 − a² + ε₀)."""
+        gaussian = (
+            -0.5 * np.sum(noise**2, axis=1) - float(np.sum(self._np("log_std"))) - 0.5 * self.action_dim * LOG_2PI
+        )
+        return gaussian - np.sum(np.log(1.0 - actions**2 + SQUASH_EPS), axis=1)
+
+    def deterministic_action(self, observations: np.ndarray) -> np.ndarray:
+        """tanh(μ(s)), the (N, m) squashed means."""
+        return np.tanh(self.mean(observations))
+
+    # ----------------------------------------------------------------- the dictionary and the gradient
+    def grow(self, candidates: np.ndarray, n_new: int) -> int:
+        """Add up to ``n_new`` of the candidate states, the most novel first (the smallest largest
+        kernel value to the dictionary), while the budget allows; the function is unchanged (their
+        coordinates θ start at 0).
+
+        :param candidates: (N, d) states
+        :param n_new: the most centres to add
+        :return: the number added
+        """
+        added = 0
+        kernel = self.kernel
+        chol, centres, theta = self._np("chol"), self._np("centres"), self._np("theta")
+        for _ in range(n_new):
+            n = self.n_centres
+            if n >= self.max_centres:
+                break
+            cross = kernel(candidates, centres[:n]) if n else np.zeros((candidates.shape[0], 0))
+            j = int(np.argmin(cross.max(axis=1))) if n else 0
+            diag = float(kernel(candidates[j : j + 1])[0, 0]) * (1.0 + DICTIONARY_JITTER)
+            row = solve_triangular(chol[:n, :n], cross[j], lower=True) if n else np.zeros(0)
+            residual = diag - float(row @ row)
+            if residual <= DICTIONARY_JITTER * diag:  # dependent on the dictionary: nothing new to add
+                break
+            chol[n, :n], chol[n, n] = row, np.sqrt(residual)
+            centres[n], theta[n] = candidates[j], 0.0
+            self.n_centres_[0] = n + 1
+            added += 1
+        return added
+
+    def loss_gradients(
+        self,
+        observations: np.ndarray,
+        noise: np.ndarray,
+        actions: np.ndarray,
+        action_gradient: np.ndarray,
+        ent_coef: float,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Gradients of SAC's actor loss L = mean_t[α log π(a_t|s_t) − Q(s_t, a_t)], a_t = tanh(μ(s_t) + σ ε_t).
+
+        With the noise ε fixed (the reparametrisation), the loss at s_t depends on μ(s_t) through
+        g_t = α ∂/∂u[−Σ log(1 − tanh(u)² + ε₀)] − ∂Q/∂a ⊙ (1 − a_t²), so its functional gradient is
+        (1/B) Σ_t K(s_t, ·) g_t: projected onto the dictionary's span, the θ-coordinates
+        L⁻¹ κ(C, S) G / B; the linear part's is f(S)ᵀ G / B; log σ's is
+        mean_t[−α + g_t ⊙ σ ε_t].
+
+        :param observations: (B, d) states
+        :param noise: (B, m) the noise ε of the actions
+        :param actions: (B, m) the actions tanh(μ + σ ε)
+        :param action_gradient: (B, m) ∂Q/∂a at the actions (of the critic the loss uses)
+        :param ent_coef: the entropy coefficient α
+        :return: g (B, m), and the gradients in θ (M, m, zero beyond the dictionary), W and log σ
+        """
+        batch = observations.shape[0]
+        g = ent_coef * squash_log_det_gradient(actions) - action_gradient * (1.0 - actions**2)
+        grad_theta = np.zeros((self.max_centres, self.action_dim))
+        n = self.n_centres
+        if n > 0:
+            projected = self.kernel(self.centres_array(), observations) @ g / batch
+            grad_theta[:n] = solve_triangular(self._np("chol")[:n, :n], projected, lower=True)
+        grad_linear = (
+            self.linear_features(observations).T @ g / batch
+            if self.linear
+            else np.zeros((self.obs_dim + 1, self.action_dim))
+        )
+        sigma = np.exp(self._np("log_std"))
+        grad_log_std = np.mean(-ent_coef + g * sigma * noise, axis=0)
+        return g, grad_theta, grad_linear, grad_log_std
+
+
+class RKHSSACPolicy(BasePolicy):
+    """RKHSSAC's policy: the kernel actor and SAC's twin Q-networks with their target copies.
+
+    :param observation_space: 1-D Box observation space
+    :param action_space: bounded 1-D Box action space
+    :param lr_schedule: the critics' (and the actor's Adam) learning-rate schedule
+    :param max_centres: the actor dictionary's budget
+    :param kernel: the actor's scalar kernel
+    :param bandwidth_scale: multiplies the actor's ``"std"`` bandwidth
+    :param linear: add a linear part to the actor's mean
+    :param sigma_init: the actor's initial pre-squash σ
+    :param actor_lr: the actor's Adam step size (None: the critics' learning rate)
+    :param net_arch: the Q-networks' hidden layers
+    :param activation_fn: the Q-networks' activation
+    :param n_critics: the number of Q-networks
+    :param optimizer_class: the optimizer of the critics and of the actor's coordinates
+    :param optimizer_kwargs: its keyword arguments
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Box,
+        action_space: spaces.Box,
+        lr_schedule: Schedule,
+        max_centres: int = 500,
+        kernel: str = "rbf",
+        bandwidth_scale: float = 1.0,
+        linear: bool = True,
+        sigma_init: float = 1.0,
+        actor_lr: float | None = None,
+        net_arch: list[int] | None = None,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        n_critics: int = 2,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+    ) -> None:
+        check_box_spaces(observation_space, action_space)
+        super().__init__(
+            observation_space,
+            action_space,
+            features_extractor_class=FlattenExtractor,
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            squash_output=True,
+        )
+        self.net_arch = [256, 256] if net_arch is None else list(net_arch)
+        self.activation_fn = activation_fn
+        self.n_critics = n_critics
+        self.actor_kwargs: dict[str, Any] = dict(
+            max_centres=max_centres, kernel=kernel, bandwidth_scale=bandwidth_scale, linear=linear,
+            sigma_init=sigma_init,
+        )  # fmt: skip
+        self.actor_lr = None if actor_lr is None else check_positive("actor_lr", actor_lr)
+        self.rng = np.random.default_rng()
+        self._build(lr_schedule)
+
+    def _build(self, lr_schedule: Schedule) -> None:
+        assert isinstance(self.observation_space, spaces.Box)
+        obs_dim, action_dim = int(self.observation_space.shape[0]), get_action_dim(self.action_space)
+        self.actor = KernelActor(obs_dim, action_dim, **self.actor_kwargs)
+        actor_lr = lr_schedule(1) if self.actor_lr is None else self.actor_lr
+        self.actor.optimizer = self.optimizer_class(self.actor.parameters(), lr=actor_lr, **self.optimizer_kwargs)  # type: ignore[call-arg]
+        self.critic = self.make_critic()
+        self.critic_target = self.make_critic()
+        self.critic_target.load_state_dict(self.critic.state_dict())
+        self.critic.optimizer = self.optimizer_class(
+            self.critic.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs
+        )  # type: ignore[call-arg]
+        self.critic_target.set_training_mode(False)
+
+    def make_critic(self) -> ContinuousCritic:
+        """Twin Q-networks on their own flattening features extractor, as SB3's SAC builds them."""
+        extractor = self.make_features_extractor()
+        assert isinstance(self.observation_space, spaces.Box) and isinstance(self.action_space, spaces.Box)
+        return ContinuousCritic(
+            self.observation_space, self.action_space, net_arch=self.net_arch, features_extractor=extractor,
+            features_dim=extractor.features_dim, activation_fn=self.activation_fn, n_critics=self.n_critics,
+        ).to(self.device)  # fmt: skip
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        data.update(
+            dict(
+                **self.actor_kwargs, actor_lr=self.actor_lr, net_arch=self.net_arch, activation_fn=self.activation_fn,
+                n_critics=self.n_critics, lr_schedule=self._dummy_schedule, optimizer_class=self.optimizer_class,
+                optimizer_kwargs=self.optimizer_kwargs,
+            )
+        )  # fmt: skip
+        return data
+
+    def predict(
+        self,
+        observation: np.ndarray | dict[str, np.ndarray],
+        state: tuple[np.ndarray, ...] | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
+        """The kernel actor's action in numpy (no torch round trip), rescaled to the action box.
+
+        :param observation: one observation or a batch
+        :param state: unused (no recurrent state), returned as is
+        :param episode_start: unused
+        :param deterministic: return tanh(μ(s)) instead of a sample
+        :return: the actions (shape (m,) or (n, m)) and ``state``
+        """
+        assert isinstance(self.observation_space, spaces.Box)
+        obs, batch = check_observation(observation, self.observation_space)
+        squashed = self.actor.deterministic_action(obs) if deterministic else self.actor.sample(obs, self.rng)[1]
+        actions = self.unscale_action(squashed).astype(self.action_space.dtype)
+        return (actions if batch else actions[0]), state
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        obs = th.as_tensor(observation).detach().cpu().numpy().astype(np.float64).reshape(-1, self.actor.obs_dim)
+        squashed = self.actor.deterministic_action(obs) if deterministic else self.actor.sample(obs, self.rng)[1]
+        return th.as_tensor(squashed, dtype=th.float32)
+
+    def forward(self, obs: PyTorchObs, deterministic: bool = False) -> th.Tensor:
+        return self._predict(obs, deterministic=deterministic)
+
+    def set_training_mode(self, mode: bool) -> None:
+        """Put the critics in training or evaluation mode (the actor has no layers)."""
+        self.critic.set_training_mode(mode)
+        self.training = mode

@@ -1,0 +1,224 @@
+"""RKHSSAC: the kernel actor's functional gradient against finite differences of SAC's actor
+objective, the dictionary and its budget, save/load (with and without the replay buffer), resume,
+and clear errors on bad input."""
+
+import io
+import zipfile
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+from scipy.linalg import cholesky
+
+from sb3_rkhs import RKHSSAC
+from sb3_rkhs.rkhs_sac.policies import SQUASH_EPS, KernelActor
+
+PENDULUM = "Pendulum-v1"
+
+
+def small_actor(rng: np.random.Generator, n_centres: int = 6) -> tuple[KernelActor, np.ndarray]:
+    """A 3-state, 2-action actor with a few centres, random coordinates and a linear part."""
+    actor = KernelActor(obs_dim=3, action_dim=2, max_centres=10, sigma_init=0.7)
+    states = rng.normal(size=(200, 3))
+    actor.initialize(states)
+    assert actor.grow(states, n_centres) == n_centres
+    with th.no_grad():
+        actor.theta[:n_centres] = th.from_numpy(rng.normal(size=(n_centres, 2)))
+        actor.linear_weights[:] = th.from_numpy(0.3 * rng.normal(size=(4, 2)))
+    return actor, states
+
+
+def actor_objective(actor: KernelActor, obs, noise, q, alpha, mean_shift=None, log_std_shift=0.0) -> float:
+    """mean_t[α log π(a_t|s_t) − Q(a_t)] with a = tanh(μ + δμ + σ e^δ ε), for a fixed quadratic Q."""
+    mean = actor.mean(obs) + (0.0 if mean_shift is None else mean_shift)
+    log_std = actor.log_std.detach().numpy() + log_std_shift
+    actions = np.tanh(mean + np.exp(log_std) * noise)
+    gaussian = -0.5 * np.sum(noise**2, axis=1) - np.sum(log_std) - np.log(2 * np.pi)
+    log_prob = gaussian - np.sum(np.log(1 - actions**2 + SQUASH_EPS), axis=1)
+    return float(np.mean(alpha * log_prob - q(actions)))
+
+
+def test_the_functional_gradient_of_the_actor_objective_matches_finite_differences():
+    """Along a random RKHS direction h in the dictionary's span (and the linear part), the directional
+    derivative of the objective is ⟨∇L, h⟩ = mean_t g_tᵀ h(s_t); the θ-gradient is its coordinates
+    (so that ⟨grad_θ, Lᵀ β⟩ = mean_t g_tᵀ h(s_t) for h = κ(·, C) β), and log σ's gradient matches too."""
+    rng = np.random.default_rng(0)
+    actor, states = small_actor(rng)
+    obs, noise = states[:16], rng.normal(size=(16, 2))
+    target = np.array([0.4, -0.2])
+
+    def q(actions):
+        return -np.sum((actions - target) ** 2, axis=1) * 3.0
+
+    alpha = 0.3
+    mean = actor.mean(obs)
+    actions = np.tanh(mean + np.exp(actor.log_std.detach().numpy()) * noise)
+    action_gradient = -6.0 * (actions - target)  # ∂Q/∂a
+    g, grad_theta, grad_linear, grad_log_std = actor.loss_gradients(obs, noise, actions, action_gradient, alpha)
+    n = actor.n_centres
+    centres, chol = actor.centres_array(), actor.chol.detach().numpy()[:n, :n]
+    beta = rng.normal(size=(n, 2))
+    lin = rng.normal(size=(4, 2))
+    direction = actor.kernel(obs, centres) @ beta + actor.linear_features(obs) @ lin  # h(s_t)
+    eps = 1e-6
+    numeric = (
+        actor_objective(actor, obs, noise, q, alpha, eps * direction)
+        - actor_objective(actor, obs, noise, q, alpha, -eps * direction)
+    ) / (2 * eps)
+    assert np.mean(np.sum(g * direction, axis=1)) == pytest.approx(numeric, rel=1e-6, abs=1e-9)
+    # the θ coordinates: h's kernel part is κ(·, C) β = κ(·, C) L⁻ᵀ (Lᵀ β)
+    analytic = float(np.sum(grad_theta[:n] * (chol.T @ beta)) + np.sum(grad_linear * lin))
+    assert analytic == pytest.approx(numeric, rel=1e-6, abs=1e-9)
+    assert np.all(grad_theta[n:] == 0)
+    for k in range(2):
+        shift = np.zeros(2)
+        shift[k] = eps
+        numeric_sigma = (
+            actor_objective(actor, obs, noise, q, alpha, log_std_shift=shift)
+            - actor_objective(actor, obs, noise, q, alpha, log_std_shift=-shift)
+        ) / (2 * eps)
+        assert grad_log_std[k] == pytest.approx(numeric_sigma, rel=1e-6, abs=1e-9)
+
+
+def test_the_dictionary_is_an_incremental_cholesky_of_its_gram_and_keeps_its_budget():
+    rng = np.random.default_rng(1)
+    actor, states = small_actor(rng, n_centres=4)
+    before = actor.mean(states[:20])
+    added = actor.grow(states, 20)
+    assert added == 6 and actor.n_centres == actor.max_centres == 10  # the budget, not one more
+    assert actor.grow(states, 5) == 0
+    np.testing.assert_allclose(actor.mean(states[:20]), before, rtol=1e-12, atol=1e-12)  # new centres start at 0
+    centres = actor.centres_array()
+    gram = actor.kernel(centres)
+    gram = gram + 1e-6 * np.diag(np.diag(gram))  # the relative jitter on the diagonal
+    np.testing.assert_allclose(actor.chol.detach().numpy(), cholesky(gram, lower=True), rtol=1e-8, atol=1e-10)
+    # the most novel state comes first: a far-away state is picked over states near the centres
+    fresh = KernelActor(obs_dim=3, action_dim=2, max_centres=3)
+    fresh.initialize(states)
+    fresh.grow(states[:1], 1)
+    candidates = np.vstack([states[:1] + 1e-3, states[:1] + 10.0])
+    fresh.grow(candidates, 1)
+    np.testing.assert_array_equal(fresh.centres_array()[1], candidates[1])
+
+
+def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_path):
+    model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=100, max_centres=5, centre_interval=2)
+    model.set_logger(__import__("stable_baselines3").common.logger.configure(str(tmp_path), ["csv"]))
+    model.learn(300, log_interval=1)
+    assert model.actor.n_centres == 5 and model.num_timesteps == 300
+    header = (tmp_path / "progress.csv").read_text().splitlines()[0].split(",")
+    assert {"train/actor_loss", "train/critic_loss", "train/ent_coef", "train/n_centres"} <= set(header)
+    assert np.all(np.isfinite(model.actor.theta.detach().numpy()))
+
+
+def test_save_load_with_and_without_the_replay_buffer_and_resume_equals_uninterrupted(tmp_path):
+    """A model saved with its replay buffer and loaded continues exactly as the run that was not
+    interrupted. (SB3's replay buffer samples from numpy's global generator, which no SB3 model
+    saves: the test gives both continuations the same global state.)"""
+
+    def make():
+        return RKHSSAC("RKHSSACPolicy", PENDULUM, seed=3, learning_starts=100, max_centres=20, centre_interval=5)
+
+    first = make().learn(200)
+    global_state = np.random.get_state()  # noqa: NPY002 (SB3's buffer samples from it)
+    first.save(tmp_path / "model.zip")
+    first.save_replay_buffer(tmp_path / "buffer.pkl")
+    obs = np.random.default_rng(0).uniform(-1, 1, size=(5, 3))
+    loaded = RKHSSAC.load(tmp_path / "model.zip")  # without the buffer: predicts the same actions
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], first.predict(obs, deterministic=True)[0])
+    assert loaded.actor.n_centres == first.actor.n_centres > 0
+    assert loaded.replay_buffer is None or loaded.replay_buffer.size() == 0
+    twin = make().learn(200)  # an env in the same state as the first run's at the save
+    resumed = RKHSSAC.load(tmp_path / "model.zip", env=twin.get_env(), force_reset=False)
+    resumed.load_replay_buffer(tmp_path / "buffer.pkl")
+    assert resumed.replay_buffer.size() == 200
+    np.random.set_state(global_state)  # noqa: NPY002
+    first.learn(200, reset_num_timesteps=False)
+    np.random.set_state(global_state)  # noqa: NPY002
+    resumed.learn(200, reset_num_timesteps=False)
+    assert resumed.num_timesteps == first.num_timesteps == 400
+    for name, value in first.policy.state_dict().items():
+        np.testing.assert_array_equal(resumed.policy.state_dict()[name].numpy(), value.numpy(), err_msg=name)
+
+
+def test_predict_is_numpy_and_clipped_to_the_box_and_refuses_bad_observations():
+    model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=50).learn(100)
+    actions, _ = model.predict(np.zeros((4, 3)), deterministic=False)
+    assert actions.shape == (4, 1) and np.all(np.abs(actions) <= 2.0)
+    assert model.predict(np.zeros(3), deterministic=True)[0].shape == (1,)
+    with pytest.raises(ValueError, match="NaN or inf"):
+        model.predict(np.array([np.nan, 0.0, 0.0]))
+    with pytest.raises(ValueError, match=r"observation has shape \(2,\)"):
+        model.predict(np.zeros(2))
+    with pytest.raises(ValueError, match=r"tuple \(observation, info\)"):
+        model.predict(gym.make(PENDULUM).reset(seed=0))
+
+
+def test_bad_spaces_hyperparameters_and_files_get_clear_errors(tmp_path):
+    with pytest.raises(ValueError, match="Box action space"):
+        RKHSSAC("RKHSSACPolicy", "CartPole-v1")
+    for kwargs, match in (
+        ({"actor_lr": 0.0}, "actor_lr must be positive"),
+        ({"max_centres": 0}, "max_centres must be an integer >= 1"),
+        ({"centre_interval": 0}, "centre_interval must be an integer >= 1"),
+        ({"gamma": 1.5}, "gamma must be in"),
+        ({"ent_coef": -1.0}, "ent_coef must be positive"),
+        ({"policy_kwargs": {"kernel": "cosine"}}, "unknown kernel"),
+        ({"policy_kwargs": {"sigma_init": 0.0}}, "sigma_init must be positive"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            RKHSSAC("RKHSSACPolicy", PENDULUM, **kwargs)
+    model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0)
+    model.save(tmp_path / "model.zip")
+    data = (tmp_path / "model.zip").read_bytes()
+    (tmp_path / "truncated.zip").write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match=r"truncated, corrupt or was not saved by RKHSSAC|wasn.t a zip-file"):
+        RKHSSAC.load(tmp_path / "truncated.zip")
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(tmp_path / "model.zip") as src, zipfile.ZipFile(buffer, "w") as dst:
+        for item in src.namelist():
+            dst.writestr(item, src.read(item) if item != "policy.pth" else b"not a torch file")
+    (tmp_path / "corrupt.zip").write_bytes(buffer.getvalue())
+    with pytest.raises(ValueError, match="RKHSSAC"):
+        RKHSSAC.load(tmp_path / "corrupt.zip")
+
+
+def test_a_short_run_learns_pendulum_swing_up_a_little():
+    """Learning smoke test: 2,000 steps lift Pendulum-v1's deterministic return well above the
+    untrained policy's (about −1200 to −1500)."""
+    from stable_baselines3.common.evaluation import evaluate_policy
+    from stable_baselines3.common.monitor import Monitor
+
+    model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=500)
+    env = Monitor(gym.make(PENDULUM))
+    env.reset(seed=7)
+    untrained, _ = evaluate_policy(model, env, n_eval_episodes=3, deterministic=True)
+    model.learn(2500)
+    env.reset(seed=7)
+    trained, _ = evaluate_policy(model, env, n_eval_episodes=3, deterministic=True)
+    assert trained > untrained + 100
+
+
+def test_rkhs_sac_is_a_zoo_algorithm_with_a_sampler_and_sweep_configs():
+    import optuna
+    import rl_zoo3
+
+    from sb3_rkhs import ALGOS
+    from sb3_rkhs import zoo as zoo_module
+    from sb3_rkhs.experiments.configs import build_model, default_config_dir, resolve_config
+    from sb3_rkhs.hyperparams import SAMPLERS
+
+    zoo_module.register()
+    assert ALGOS["rkhs_sac"] is RKHSSAC and rl_zoo3.ALGOS["rkhs_sac"] is RKHSSAC
+    sampler, converter = SAMPLERS["rkhs_sac"]
+    trial = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0)).ask()
+    params = sampler(trial, n_actions=1, n_envs=1, additional_args={})
+    assert params == converter(trial.params)
+    model = RKHSSAC("RKHSSACPolicy", PENDULUM, **params)
+    assert model.max_centres == params["max_centres"] and model.actor.max_centres == params["max_centres"]
+    config = resolve_config("rkhs_sac", PENDULUM, default_config_dir(), timesteps=300)
+    built = build_model(config, seed=0)
+    assert isinstance(built.model, RKHSSAC) and built.n_timesteps == 300
+    defaults = resolve_config("rkhs_sac", "Swimmer-v5", default_config_dir(), timesteps=300, config_set="defaults")
+    assert defaults.hyperparams["policy"] == "RKHSSACPolicy"
