@@ -11,7 +11,7 @@ Gram matrices (20 GB each). Prints the peak resident memory of the process (the 
 
 The first runs the default trust-region learner (GAE from a value function on ``value_centres``
 centres, natural steps in the span of ``max_centres + grad_centres`` centres); the second the
-paper's Algorithm 1 (``PAPER_SETTINGS``: the compatible critic on the batch, the KMP gradient).
+paper's Algorithm 1 (PaperRKHSActorCritic: the compatible critic on the batch, the KMP gradient).
 """
 
 import argparse

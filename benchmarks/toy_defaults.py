@@ -61,8 +61,8 @@ def main() -> None:
     runs = [read_run(job.csv_path(args.results)) for job in jobs]
 
     optimum, threshold, dp = args.optimum, args.target * args.optimum, REFERENCE_OPTIMA[ENV]
-    settings = "PAPER_SETTINGS" if args.paper_settings else "defaults"
-    print(f"{ENV}: RKHSActorCritic {settings}, {args.seeds} seeds, {args.timesteps} env steps each")
+    learner = "PaperRKHSActorCritic" if args.paper_settings else "RKHSActorCritic"
+    print(f"{ENV}: {learner} defaults, {args.seeds} seeds, {args.timesteps} env steps each")
     print(
         f"optimum {optimum} (fine-grid DP: {dp['undiscounted']} undiscounted, {dp['discounted']} discounted); "
         f"target {threshold:.2f}\n"
