@@ -154,7 +154,7 @@ FOREIGN_ARGUMENTS: dict[str, str] = {
 }
 
 # ----------------------------------------------------------------- the catalogue
-STEP_RULES = ("importance", "line_search")
+#: the step_size values that name a line search
 LINE_SEARCH = ("importance", "line_search")
 
 GAMMA = Hyperparameter("gamma", 0.99, "discount factor γ in (0, 1]", float)

@@ -24,6 +24,7 @@ from stable_baselines3.common.utils import FloatSchedule
 from sb3_rkhs.common.collectors import collect_episodes
 from sb3_rkhs.common.constants import SEED_BOUND
 from sb3_rkhs.common.critic import CriticFit
+from sb3_rkhs.common.hyperparameters import LINE_SEARCH
 from sb3_rkhs.common.line_search import importance_sampled_returns, select_importance_step, step_size_grid
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.schedules import as_schedule
@@ -31,9 +32,6 @@ from sb3_rkhs.common.validation import check_int, check_real
 
 if TYPE_CHECKING:
     from sb3_rkhs.common.compatible import CompatibleActorCritic
-
-#: the step_size strings that name a line search
-LINE_SEARCHES = ("importance", "line_search")
 
 
 @dataclass
@@ -167,5 +165,5 @@ def make_step_rule(
         if "non-negative" in str(exc):
             raise
         raise ValueError(
-            f"step_size must be one of {LINE_SEARCHES}, a float, a schedule or 'lin_X'; got {step_size!r}"
+            f"step_size must be one of {LINE_SEARCH}, a float, a schedule or 'lin_X'; got {step_size!r}"
         ) from exc

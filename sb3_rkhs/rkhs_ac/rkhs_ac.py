@@ -142,9 +142,8 @@ class RKHSActorCritic(RKHSMeanMixin, KernelSparsification, TrustRegionActorCriti
                 FutureWarning,
                 stacklevel=2,
             )
-            paper = {
-                k: v for k, v in kwargs.items() if _PAPER_LOOP_ONLY.get(k, object()) != v or k not in _PAPER_LOOP_ONLY
-            }
+            # the paper's class has no argument for the values that were its only setting
+            paper = {k: v for k, v in kwargs.items() if not (k in _PAPER_LOOP_ONLY and v == _PAPER_LOOP_ONLY[k])}
             return PaperRKHSActorCritic(*args, **paper)
         return super().__new__(cls, *args, **kwargs)
 
