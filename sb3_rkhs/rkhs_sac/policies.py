@@ -155,13 +155,21 @@ class KernelActor(nn.Module):
         return standardised_features(observations, self._np("feature_mean"), self._np("feature_std"), CLIP_OBSERVATIONS)
 
     # ----------------------------------------------------------------- the policy
-    def mean(self, observations: np.ndarray) -> np.ndarray:
-        """μ(S), the (N, m) pre-squash means (0 before the first training step)."""
+    def gram(self, observations: np.ndarray) -> np.ndarray:
+        """κ(S, C), the (N, n) kernel block of states and the dictionary (computed once per minibatch)."""
+        return self.kernel(observations, self.centres_array())
+
+    def mean(self, observations: np.ndarray, gram: np.ndarray | None = None) -> np.ndarray:
+        """μ(S), the (N, m) pre-squash means (0 before the first training step).
+
+        :param observations: (N, d) states
+        :param gram: κ(S, C), when already computed
+        """
         values = np.zeros((observations.shape[0], self.action_dim))
         if not self.initialized:
             return values
         if self.n_centres > 0:
-            values += self.kernel(observations, self.centres_array()) @ self.coefficients()
+            values += (self.gram(observations) if gram is None else gram) @ self.coefficients()
         if self.linear:
             values += self.linear_features(observations) @ self._np("linear_weights")
         return values
@@ -229,6 +237,7 @@ class KernelActor(nn.Module):
         actions: np.ndarray,
         action_gradient: np.ndarray,
         ent_coef: float,
+        gram: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Gradients of SAC's actor loss L = mean_t[α log π(a_t|s_t) − Q(s_t, a_t)], a_t = tanh(μ(s_t) + σ ε_t).
 
@@ -243,6 +252,7 @@ class KernelActor(nn.Module):
         :param actions: (B, m) the actions tanh(μ + σ ε)
         :param action_gradient: (B, m) ∂Q/∂a at the actions (of the critic the loss uses)
         :param ent_coef: the entropy coefficient α
+        :param gram: κ(S, C), when already computed
         :return: g (B, m), and the gradients in θ (M, m, zero beyond the dictionary), W and log σ
         """
         batch = observations.shape[0]
@@ -250,7 +260,7 @@ class KernelActor(nn.Module):
         grad_theta = np.zeros((self.max_centres, self.action_dim))
         n = self.n_centres
         if n > 0:
-            projected = self.kernel(self.centres_array(), observations) @ g / batch
+            projected = (self.gram(observations) if gram is None else gram).T @ g / batch
             grad_theta[:n] = solve_triangular(self._np("chol")[:n, :n], projected, lower=True)
         grad_linear = (
             self.linear_features(observations).T @ g / batch

@@ -207,7 +207,10 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
             obs = data.observations.detach().cpu().numpy().astype(np.float64)
             next_obs = data.next_observations.detach().cpu().numpy().astype(np.float64)
-            noise, actions, log_prob = actor.sample(obs, self._rng)
+            if self._n_updates % self.centre_interval == 0:  # the dictionary grows before the step's kernel block
+                actor.grow(obs, 1)
+            gram = actor.gram(obs) if actor.n_centres else None
+            noise, actions, log_prob = actor.sample(obs, self._rng, actor.mean(obs, gram))
             # the entropy coefficient, as SAC tunes it
             ent_coef_loss = None
             if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
@@ -245,7 +248,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             min_q, _ = th.min(th.cat(self.critic(data.observations, actions_t), dim=1), dim=1)
             (action_gradient,) = th.autograd.grad(min_q.sum(), actions_t)
             actor_losses.append(float(np.mean(alpha * log_prob - min_q.detach().cpu().numpy())))
-            self._actor_step(obs, noise, actions, action_gradient.cpu().numpy().astype(np.float64), alpha)
+            self._actor_step(obs, noise, actions, action_gradient.cpu().numpy().astype(np.float64), alpha, gram)
             if self._n_updates % self.target_update_interval == 0:
                 polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
             self._n_updates += 1
@@ -259,14 +262,19 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             self.logger.record("train/ent_coef_loss", np.mean(ent_coef_losses))
 
     def _actor_step(
-        self, obs: np.ndarray, noise: np.ndarray, actions: np.ndarray, action_gradient: np.ndarray, alpha: float
+        self,
+        obs: np.ndarray,
+        noise: np.ndarray,
+        actions: np.ndarray,
+        action_gradient: np.ndarray,
+        alpha: float,
+        gram: np.ndarray | None,
     ) -> None:
-        """One Adam step of the actor's coordinates along the projected functional gradient, and the
-        dictionary's growth every ``centre_interval`` steps."""
+        """One Adam step of the actor's coordinates along the projected functional gradient."""
         actor = self.actor
-        if self._n_updates % self.centre_interval == 0:
-            actor.grow(obs, 1)
-        _, grad_theta, grad_linear, grad_log_std = actor.loss_gradients(obs, noise, actions, action_gradient, alpha)
+        _, grad_theta, grad_linear, grad_log_std = actor.loss_gradients(
+            obs, noise, actions, action_gradient, alpha, gram
+        )
         actor.theta.grad = th.from_numpy(grad_theta)
         actor.linear_weights.grad = th.from_numpy(grad_linear)
         actor.log_std.grad = th.from_numpy(grad_log_std)
