@@ -92,3 +92,13 @@ def test_predict_values_is_the_fitted_value_function(cls, tmp_path):
     model.save(tmp_path / "model.zip")
     loaded = cls.load(tmp_path / "model.zip")
     np.testing.assert_allclose(loaded.policy.predict_values(obs), values, rtol=1e-12)
+
+
+def test_nats_ess_floor_is_used():
+    """The ESS floor of the importance line search changes what Nat learns (in a 3,000-step Pendulum-v1
+    run Nat makes two updates whose chosen steps clear every floor, so that run cannot show it)."""
+    weights = {}
+    for fraction in (0.075, 0.3, 0.9):
+        model = NaturalActorCritic("ParametricPolicy", TOY, seed=0, min_ess_fraction=fraction).learn(3000)
+        weights[fraction] = model.policy.weights.copy()
+    assert not np.allclose(weights[0.075], weights[0.3]) and not np.allclose(weights[0.9], weights[0.3])
