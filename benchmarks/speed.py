@@ -21,19 +21,9 @@ from stable_baselines3 import PPO
 
 from sb3_rkhs import RKHSActorCritic
 from sb3_rkhs.expansion import KernelExpansion
+from sb3_rkhs.experiments.timing import best_time
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
 from sb3_rkhs.matching_pursuit import fit_expansion
-
-
-def best_time(fn, repeats: int, inner: int) -> float:
-    """Best mean seconds per call of ``fn`` over ``repeats`` rounds of ``inner`` calls."""
-    best = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(inner):
-            fn()
-        best = min(best, (time.perf_counter() - start) / inner)
-    return best
 
 
 def predict_latency() -> tuple[float, float]:

@@ -99,7 +99,9 @@ def test_every_import_of_the_package_is_declared():
         assert name in requires
     extras = setup_cfg()["options.extras_require"]
     assert "rl_zoo3" in extras["zoo"] and "matplotlib" in extras["plots"]
+    assert "pandas" in extras["zoo"].split()  # rl_zoo3 writes its -optimize report with pandas
     assert {"tqdm", "rich"} <= set(extras["progress"].split())
+    assert {"onnx", "onnxruntime"} <= set(extras["export"].split())
 
 
 # ----------------------------------------------------------------------------- the packaged zoo configs

@@ -124,12 +124,12 @@ def test_logger_outputs_and_tensorboard_tags(algo, tmp_path):
     expected |= {"train/n_epochs", "train/approx_kl"} if trust_region else {"train/step_size"}
     # each representation logs the norms of its own geometry and its own exploration scale
     own = {
-        RKHSActorCritic: {"train/sigma", "train/grad_rkhs_norm", "train/h_rkhs_norm"},
-        PaperRKHSActorCritic: {"train/sigma", "train/grad_rkhs_norm", "train/h_rkhs_norm"},
+        RKHSActorCritic: {"train/sigma_fraction", "train/grad_rkhs_norm", "train/h_rkhs_norm"},
+        PaperRKHSActorCritic: {"train/sigma_fraction", "train/grad_rkhs_norm", "train/h_rkhs_norm"},
         ExpFamilyRKHSActorCritic: {"train/temperature", "train/grad_rkhs_norm", "train/f_rkhs_norm"},
-    }.get(algo.cls, {"train/sigma", "train/grad_norm", "train/weight_norm"})
+    }.get(algo.cls, {"train/sigma_fraction", "train/grad_norm", "train/weight_norm"})
     assert expected | own <= tags, (expected | own) - tags
-    assert not ({"train/sigma", "train/temperature", "train/grad_norm", "train/grad_rkhs_norm"} - own) & tags
+    assert not ({"train/sigma_fraction", "train/temperature", "train/grad_norm", "train/grad_rkhs_norm"} - own) & tags
 
 
 def test_tensorboard_log_argument_writes_event_file(algo, tmp_path):

@@ -239,6 +239,9 @@ def test_optimize_fills_a_shared_sqlite_study(tmp_path):
     study = optuna.load_study(study_name="toy", storage=storage)
     finished = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     assert len(finished) == 2
+    # the study's report, which rl_zoo3 writes with pandas (the zoo extra installs it)
+    (report,) = (tmp_path / "logs" / "rkhs_ac").glob("report_rkhs-Toy-v0_2-trials-200-*.csv")
+    assert len(report.read_text().strip().splitlines()) == 3  # header and one row per trial
     for trial in finished:
         assert set(trial.params) == SAMPLED
         assert np.isfinite(trial.value) and 0.0 <= trial.value <= 20.0  # a Toy return: 20 rewards in [0, 1]
@@ -287,7 +290,7 @@ def test_tensorboard_holds_standard_train_and_policy_tags(toy_run):
         "time/fps",
         "eval/mean_reward",
         "train/n_centres",
-        "train/sigma",
+        "train/sigma_fraction",
         "train/step_size",
         "train/grad_rkhs_norm",
         "train/critic_r2",

@@ -149,4 +149,4 @@ class GaussianActorCritic(CompatibleActorCritic):
         half = policy.action_half_range
         sigma = self._exploration.next_sigma(policy, batch, fit, self._current_progress_remaining)
         policy.sigma = np.maximum(sigma, self.sigma_min * half)
-        self.logger.record("train/sigma", float(np.mean(policy.sigma / half)))
+        self.logger.record("train/sigma_fraction", float(np.mean(policy.sigma / half)))

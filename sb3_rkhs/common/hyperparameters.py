@@ -86,7 +86,8 @@ def learner_signature(policy_annotation: Any, hyperparameters: Sequence[Hyperpar
 
 
 def parameter_docs(hyperparameters: Sequence[Hyperparameter], width: int = 100) -> str:
-    """The ``:param:`` lines of a learner's hyperparameters (a condition of use is appended to its doc).
+    """The ``:param:`` lines of a learner's hyperparameters: each doc, then its condition of use, if
+    any, and its default.
 
     :param hyperparameters: the learner's hyperparameters
     :param width: the line width of the wrapped text
@@ -100,6 +101,7 @@ def parameter_docs(hyperparameters: Sequence[Hyperparameter], width: int = 100) 
         if h.used_with is not None:
             option, values = h.used_with
             doc += f" (used with {option} {' or '.join(repr(v) for v in values)})"
+        doc += f"; default {h.default!r}"
         lines.append(textwrap.fill(f":param {h.name}: {doc}", width, subsequent_indent="    "))
     return "\n".join(lines) + "\n" + SB3_TAIL_DOCS
 

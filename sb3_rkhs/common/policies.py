@@ -20,6 +20,7 @@ import torch as th
 from gymnasium import spaces
 
 from sb3_rkhs.common.validation import check_positive
+from sb3_rkhs.export import ExportablePolicy
 from sb3_rkhs.kernels import ScalarKernel
 
 LOG_2PI = float(np.log(2.0 * np.pi))
@@ -92,7 +93,7 @@ def check_observation(observation: Any, observation_space: spaces.Box) -> tuple[
     return obs, batch
 
 
-class BaseKernelPolicy(ABC):
+class BaseKernelPolicy(ExportablePolicy, ABC):
     """A stochastic policy over a bounded Box action space, for the kernel actor-critic loop.
 
     :param observation_space: Box observation space
@@ -138,7 +139,7 @@ class BaseKernelPolicy(ABC):
     def resolved_state_kernel(self) -> ScalarKernel:
         """The scalar state kernel κ (a RuntimeError while it waits for the first batch)."""
 
-    def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:  # noqa: B027 (a no-op by default)
+    def initialize(self, observations: np.ndarray, rng: np.random.Generator | None = None) -> None:
         """Resolve what the representation takes from the first batch of states (no-op once known).
 
         :param observations: (N, d) states of the first batch
@@ -210,7 +211,7 @@ class BaseKernelPolicy(ABC):
         values = np.asarray(self.value_function(obs), dtype=np.float64).reshape(-1, 1)
         return values if batch else values[0]
 
-    def set_training_mode(self, mode: bool) -> None:  # noqa: B027 (SB3's API; nothing changes mode here)
+    def set_training_mode(self, mode: bool) -> None:
         """No-op, for API parity with SB3 policies (there are no layers whose mode changes)."""
 
     @property
@@ -378,7 +379,11 @@ class BaseGaussianPolicy(BaseKernelPolicy):
         return self.mean(observations)
 
     def _describe(self) -> dict[str, Any]:
-        return {**super()._describe(), "sigma": np.round(self.sigma, 4).tolist()}
+        return {
+            **super()._describe(),
+            "sigma_action_units": np.round(self.sigma, 4).tolist(),
+            "sigma_fraction_of_half_range": np.round(self.sigma / self.action_half_range, 4).tolist(),
+        }
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:

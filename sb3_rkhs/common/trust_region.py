@@ -335,7 +335,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         direction = self._increment_direction(basis, total)
         self._apply_step(direction, 1.0, batch)
         policy.log_sigma = log_sigma
-        self.logger.record("train/sigma", float(np.mean(policy.sigma / half)))
+        self.logger.record("train/sigma_fraction", float(np.mean(policy.sigma / half)))
         self.logger.record("train/n_epochs", epochs)
         self.logger.record("train/approx_kl", kl)
         self.logger.record("train/clip_fraction", clipped_fraction)

@@ -103,7 +103,7 @@ def _add_sweep_options(
         help="shared: every run is evaluated on the same episodes; per_seed: seed k's run on its own (default shared)",
     )
     parser.add_argument(
-        "--configs", type=Path, default=None, help="zoo config folder (default the repository's zoo_configs)"
+        "--configs", type=Path, default=None, help="zoo config folder (default: the zoo_configs installed with the package)"
     )
 
 
@@ -152,7 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--envs", type=_names, default=None, help="comma-separated envs (default: every entry of each file)"
     )
     comments.add_argument(
-        "--configs", type=Path, default=None, help="config folder (default the package's zoo_configs)"
+        "--configs", type=Path, default=None, help="config folder (default: the zoo_configs installed with the package)"
     )
     comments.add_argument("--write", action="store_true", help="write the blocks into the set's YAML files")
     return parser

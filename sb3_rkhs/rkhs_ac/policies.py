@@ -24,6 +24,7 @@ from sb3_rkhs.common.linalg import solve_psd
 from sb3_rkhs.common.policies import BaseGaussianPolicy
 from sb3_rkhs.common.validation import check_positive
 from sb3_rkhs.expansion import KernelExpansion
+from sb3_rkhs.export import PolicyForm
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel
 
 #: standard deviations are floored at this value (in observation units), so that a nearly
@@ -224,6 +225,19 @@ class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
         """A copy of this policy whose mean is ``expansion`` (and ``linear_weights``); σ and kernel shared by value."""
         weights = self.linear_weights if linear_weights is None else np.asarray(linear_weights, dtype=np.float64)
         return self._copy_with(expansion=expansion, linear_weights=weights)
+
+    def export_form(self) -> PolicyForm:
+        """The mean c + h(s) clipped to the action box, as arrays (see :mod:`sb3_rkhs.export`)."""
+        d, m = self.obs_dim, self.action_dim
+        box: dict[str, Any] = dict(offset=self.action_centre, head="clip", low=self.action_low, high=self.action_high)
+        if self.expansion is None or self.kernel is None:  # h = 0 before the first update
+            return PolicyForm(self.kernel_name, np.ones(d), np.zeros((0, d)), np.zeros((0, m)), **box)
+        return PolicyForm(
+            self.kernel.scalar.name, self.kernel.scalar.bandwidth_for(d), self.expansion.centres,
+            self.expansion.coefs @ self.kernel.B, **box,
+            linear_weights=self.linear_weights if self.linear else np.zeros((0, m)),
+            feature_mean=self.feature_mean, feature_std=self.feature_std, clip=self.clip_observations,
+        )  # fmt: skip
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:

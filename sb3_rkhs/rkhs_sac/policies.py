@@ -31,6 +31,7 @@ from sb3_rkhs.common.bandwidth import std_bandwidth
 from sb3_rkhs.common.critic import standardised_features
 from sb3_rkhs.common.policies import LOG_2PI, check_box_spaces, check_observation
 from sb3_rkhs.common.validation import check_int, check_positive
+from sb3_rkhs.export import ExportablePolicy, PolicyForm
 from sb3_rkhs.kernels import KERNELS, ScalarKernel
 
 #: SB3's guard inside log(1 − tanh(u)²), so that the log-density stays finite where tanh saturates
@@ -272,7 +273,7 @@ class KernelActor(nn.Module):
         return g, grad_theta, grad_linear, grad_log_std
 
 
-class RKHSSACPolicy(BasePolicy):
+class RKHSSACPolicy(ExportablePolicy, BasePolicy):
     """RKHSSAC's policy: the kernel actor and SAC's twin Q-networks with their target copies.
 
     :param observation_space: 1-D Box observation space
@@ -382,6 +383,21 @@ class RKHSSACPolicy(BasePolicy):
         squashed = self.actor.deterministic_action(obs) if deterministic else self.actor.sample(obs, self.rng)[1]
         actions = self.unscale_action(squashed).astype(self.action_space.dtype)
         return (actions if batch else actions[0]), state
+
+    def export_form(self) -> PolicyForm:
+        """The squashed mean tanh(μ(s)), rescaled to the action box, as arrays (see :mod:`sb3_rkhs.export`)."""
+        actor = self.actor
+        d, m = actor.obs_dim, actor.action_dim
+        assert isinstance(self.action_space, spaces.Box)
+        low, high = self.action_space.low, self.action_space.high
+        box: dict[str, Any] = dict(offset=np.zeros(m), head="tanh", low=low, high=high)
+        if not actor.initialized:  # μ = 0 before the first training step
+            return PolicyForm(actor.kernel_name, np.ones(d), np.zeros((0, d)), np.zeros((0, m)), **box)
+        return PolicyForm(
+            actor.kernel_name, actor.kernel.bandwidth_for(d), actor.centres_array(), actor.coefficients(), **box,
+            linear_weights=actor._np("linear_weights") if actor.linear else np.zeros((0, m)),
+            feature_mean=actor._np("feature_mean"), feature_std=actor._np("feature_std"), clip=CLIP_OBSERVATIONS,
+        )  # fmt: skip
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:
         obs = th.as_tensor(observation).detach().cpu().numpy().astype(np.float64).reshape(-1, self.actor.obs_dim)

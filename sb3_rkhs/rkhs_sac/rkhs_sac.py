@@ -47,31 +47,31 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
 
     :param policy: ``"RKHSSACPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
-    :param learning_rate: the critics' (and the entropy coefficient's) Adam step, a float or a schedule
-    :param actor_lr: the actor's Adam step in its RKHS coordinates
-    :param max_centres: the actor dictionary's budget
-    :param centre_interval: gradient steps between two new dictionary centres
-    :param buffer_size: size of the replay buffer
-    :param learning_starts: env steps of uniformly random actions before learning starts
-    :param batch_size: minibatch size of each gradient step
-    :param tau: the Polyak coefficient of the target critics
-    :param gamma: discount factor
-    :param train_freq: update every ``train_freq`` steps, or ``(n, "episode")``
-    :param gradient_steps: gradient steps after each rollout (-1: as many as env steps collected)
+    :param learning_rate: the critics' (and the entropy coefficient's) Adam step, a float or a schedule; default 3e-4
+    :param actor_lr: the actor's Adam step in its RKHS coordinates; default 3e-3
+    :param max_centres: the actor dictionary's budget; default 500
+    :param centre_interval: gradient steps between two new dictionary centres; default 20
+    :param buffer_size: size of the replay buffer; default 1_000_000
+    :param learning_starts: env steps of uniformly random actions before learning starts; default 100
+    :param batch_size: minibatch size of each gradient step; default 256
+    :param tau: the Polyak coefficient of the target critics; default 0.005
+    :param gamma: discount factor; default 0.99
+    :param train_freq: update every ``train_freq`` steps, or ``(n, "episode")``; default 1
+    :param gradient_steps: gradient steps after each rollout (-1: as many as env steps collected); default 1
     :param action_noise: an SB3 action noise added to the stochastic actions (usually None)
     :param replay_buffer_class: the replay buffer class (None: ``ReplayBuffer``)
     :param replay_buffer_kwargs: its keyword arguments
-    :param ent_coef: the entropy coefficient α, or ``"auto"`` / ``"auto_X"`` (learnt, starting at X)
-    :param target_update_interval: gradient steps between two target updates
-    :param target_entropy: the entropy target of ``ent_coef="auto"`` (``"auto"``: −dim(A))
+    :param ent_coef: the entropy coefficient α, or ``"auto"`` / ``"auto_X"`` (learnt, starting at X); default ``"auto"``
+    :param target_update_interval: gradient steps between two target updates; default 1
+    :param target_entropy: the entropy target of ``ent_coef="auto"`` (``"auto"``: −dim(A)); default ``"auto"``
     :param policy_kwargs: keyword arguments of :class:`~sb3_rkhs.rkhs_sac.policies.RKHSSACPolicy`:
         the actor's ``kernel``, ``bandwidth_scale``, ``linear``, ``sigma_init`` and the critics'
         ``net_arch``, ``activation_fn``, ``n_critics``
-    :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``
+    :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``; default 100
     :param tensorboard_log: TensorBoard log folder
-    :param verbose: 0 none, 1 training information, 2 debug
+    :param verbose: 0 none, 1 training information, 2 debug; default 0
     :param seed: random seed
-    :param device: torch device of the critics
+    :param device: torch device of the critics; default ``"cpu"``
     :param _init_setup_model: whether to build the model at construction
     """
 
@@ -257,7 +257,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         self.logger.record("train/actor_loss", np.mean(actor_losses))
         self.logger.record("train/critic_loss", np.mean(critic_losses))
         self.logger.record("train/n_centres", actor.n_centres)
-        self.logger.record("train/sigma", float(np.mean(np.exp(actor.log_std.detach().numpy()))))
+        self.logger.record("train/sigma_presquash", float(np.mean(np.exp(actor.log_std.detach().numpy()))))
         if ent_coef_losses:
             self.logger.record("train/ent_coef_loss", np.mean(ent_coef_losses))
 

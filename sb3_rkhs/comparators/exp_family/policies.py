@@ -21,7 +21,7 @@ Choices (documented):
   follows the loop's σ schedule relative to σ's initial value (decay, schedule, or a
   likelihood-ratio step on log τ), which is what the Gaussian controllers' σ schedule does to their
   exploration. ``sigma`` is τ as a (1,) array and log τ is stored as ``log_sigma`` (the loop's
-  exploration parameter in every policy's state dict), so ``train/sigma`` and code that reads
+  exploration parameter in every policy's state dict), so the loop and code that reads
   ``policy.sigma`` work unchanged. f = 0 is the uniform policy.
 - **Deterministic action**: the grid point of largest f(s, ·); ties (e.g. f = 0) go to the tied
   point nearest the centre of the action box.
@@ -38,6 +38,8 @@ from sb3_rkhs.common.bandwidth import ExpansionPolicyMixin, StateBandwidthMixin,
 from sb3_rkhs.common.policies import BaseKernelPolicy
 from sb3_rkhs.common.validation import check_int, check_positive
 from sb3_rkhs.expansion import KernelExpansion
+from sb3_rkhs.export import PolicyForm
+from sb3_rkhs.export.form import sorted_grid
 from sb3_rkhs.kernels import ScalarKernel, SeparableKernel, row_chunks
 
 #: logits within this relative distance of the largest count as tied for the greedy action
@@ -304,6 +306,23 @@ class ExpFamilyPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseKernelPolic
     def with_function(self, expansion: KernelExpansion) -> "ExpFamilyPolicy":
         """A copy of this policy whose f is ``expansion`` (τ and kernels shared by value)."""
         return self._copy_with(expansion=expansion)
+
+    def export_form(self) -> PolicyForm:
+        """The greedy grid action as arrays (see :mod:`sb3_rkhs.export`): the outputs are f(s, b_j) on
+        the grid, κ_S(s, C_S) (α ⊙ κ_A(C_A, grid)), with the grid nearest the box centre first and
+        the tie tolerance of :meth:`deterministic_action`, so that a tie is broken as there."""
+        d, n_grid = self.obs_dim, self.grid.shape[0]
+        function = self.expansion
+        if function is None or function.n_centres == 0 or self.state_kernel is None:
+            centres, weights, bandwidth = np.zeros((0, d)), np.zeros((0, n_grid)), np.ones(d)
+        else:
+            centres, bandwidth = function.centres[:, :d], self.state_kernel.bandwidth_for(d)
+            weights = function.coefs[:, 0:1] * self.action_kernel(function.centres[:, d:], self.grid)
+        grid, weights, _ = sorted_grid(self.grid, weights, self.action_centre, self.action_half_range)
+        return PolicyForm(
+            self.kernel_name, bandwidth, centres, weights, np.zeros(n_grid), "argmax", self.action_low,
+            self.action_high, grid=grid, tie_tolerance=TIE_TOLERANCE,
+        )  # fmt: skip
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:

@@ -25,6 +25,7 @@ from gymnasium import spaces
 from sb3_rkhs.common.bandwidth import StateBandwidthMixin
 from sb3_rkhs.common.policies import BaseGaussianPolicy
 from sb3_rkhs.common.validation import check_int, check_real
+from sb3_rkhs.export import PolicyForm
 from sb3_rkhs.kernels import ScalarKernel, validate_bandwidth
 
 CENTRE_MODES = ("auto", "grid", "lhs", "batch")
@@ -229,6 +230,14 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
     def with_parameters(self, weights: np.ndarray, centres: np.ndarray) -> "ParametricPolicy":
         """A copy of this policy with other weights and centres (σ and kernel shared by value)."""
         return self._copy_with(weights=np.array(weights, dtype=np.float64), centres=np.array(centres, dtype=np.float64))
+
+    def export_form(self) -> PolicyForm:
+        """The mean c + κ(s, C) W clipped to the action box, as arrays (see :mod:`sb3_rkhs.export`)."""
+        d, m = self.obs_dim, self.action_dim
+        box: dict[str, Any] = dict(offset=self.action_centre, head="clip", low=self.action_low, high=self.action_high)
+        if self.kernel is None or self.centres is None:  # h = 0 until the first batch resolves them
+            return PolicyForm(self.kernel_name, np.ones(d), np.zeros((0, d)), np.zeros((0, m)), **box)
+        return PolicyForm(self.kernel.name, self.kernel.bandwidth_for(d), self.centres, self.weights, **box)
 
     # ----------------------------------------------------------------- state dict
     def _arrays(self) -> dict[str, np.ndarray]:
