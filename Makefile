@@ -6,7 +6,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: train test lint format type check-codestyle tensorboard venv clean
+.PHONY: train test test-blas lint format type check-codestyle tensorboard venv clean
 
 $(STAMP): requirements-torch.txt requirements-lock.txt setup.cfg pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -23,6 +23,12 @@ train: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q tests
+
+# The reproducibility tests again under another BLAS kernel set and one BLAS thread: a learning run's
+# floats change in the last bits with the CPU's BLAS kernels, so a test that compares them with
+# constants recorded elsewhere fails here too, not only on a user's machine with another CPU.
+test-blas: $(STAMP)
+	OPENBLAS_CORETYPE=Sandybridge OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m pytest -q -m reproducibility tests
 
 # ruff (lint and format, line length 120) and mypy, configured in pyproject.toml
 lint: $(STAMP)

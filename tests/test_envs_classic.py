@@ -92,6 +92,7 @@ def _rollout(env_id, seed, actions):
     return np.array(trajectory), np.array(rewards)
 
 
+@pytest.mark.reproducibility
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_same_seed_same_trajectory_different_seed_different_noise(env_id):
     space = gym.make(env_id).action_space

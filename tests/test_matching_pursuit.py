@@ -180,6 +180,7 @@ def test_fit_expansion_with_singular_B_recovers_h():
     assert np.max(np.abs(f(X_test) - target(X_test))) < 1e-5 * scale
 
 
+@pytest.mark.reproducibility
 def test_fit_expansion_subsampling_is_deterministic_given_rng():
     rng = np.random.default_rng(10)
     X = rng.normal(size=(500, 2))

@@ -154,6 +154,7 @@ def rollout(seed, actions, **kwargs):
     return np.array(observations), np.array(rewards)
 
 
+@pytest.mark.reproducibility
 def test_same_seed_same_trajectory_different_seed_different():
     actions = np.random.default_rng(0).uniform(-3, 3, size=(30, 3)).astype(np.float32)
     obs_a, rew_a = rollout(7, actions)

@@ -219,6 +219,7 @@ class Recorder(BaseCallback):
         return True
 
 
+@pytest.mark.reproducibility
 def test_resume_equals_uninterrupted(algo, tmp_path):
     """Guarantee (n_envs = 1, DummyVecEnv, batches of whole episodes): N steps, save, load, N more ==
     2N steps in one go. Batches of n_steps continue the env's running episode, whose state a saved

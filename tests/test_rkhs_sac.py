@@ -112,6 +112,7 @@ def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_
     assert np.all(np.isfinite(model.actor.theta.detach().numpy()))
 
 
+@pytest.mark.reproducibility
 def test_save_load_with_and_without_the_replay_buffer_and_resume_equals_uninterrupted(tmp_path):
     """A model saved with its replay buffer and loaded continues exactly as the run that was not
     interrupted. (SB3's replay buffer samples from numpy's global generator, which no SB3 model

@@ -138,6 +138,7 @@ def test_tensorboard_log_argument_writes_event_file(algo, tmp_path):
     assert glob.glob(str(tmp_path / "toy_run_1" / "events.out.tfevents.*"))
 
 
+@pytest.mark.reproducibility
 @pytest.mark.parametrize("with_env", [False, True])
 def test_save_load_gives_identical_predictions(algo, tmp_path, with_env):
     model = algo()
@@ -164,6 +165,7 @@ def test_evaluate_policy_works(algo):
     assert np.isfinite(mean) and 0 <= mean <= H_TOY
 
 
+@pytest.mark.reproducibility
 def test_same_seed_identical_curve_and_different_seed_differs(algo):
     def curve(seed):
         recorder = StepRecorder()

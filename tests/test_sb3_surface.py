@@ -82,7 +82,8 @@ def test_printing_the_policy_shows_its_kernel_centres_and_exploration():
     model = RKHSActorCritic("RKHSPolicy", TOY, seed=0, n_episodes=4, policy_kwargs={"bandwidth": "range"})
     model.learn(2 * 4 * H_TOY)
     text = repr(model.policy)
-    assert text.startswith("RKHSPolicy(kernel='rbf', bandwidth=[0.8], n_centres=") and "sigma_action_units=[" in text and "sigma_fraction_of_half_range=[" in text
+    assert text.startswith("RKHSPolicy(kernel='rbf', bandwidth=[0.8], n_centres=") and "sigma_action_units=[" in text
+    assert "sigma_fraction_of_half_range=[" in text
     assert "(resolved from the first batch)" in repr(RKHSActorCritic("RKHSPolicy", TOY).policy)  # the "std" default
     assert "object at 0x" not in str(model.policy)
     para = repr(ParametricActorCritic("ParametricPolicy", TOY, policy_kwargs={"n_centres": 5}).policy)

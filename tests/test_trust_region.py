@@ -377,6 +377,7 @@ PAPER_TOY_CURVE = {
 }
 
 
+@pytest.mark.reproducibility
 def test_the_paper_setting_reproduces_its_toy_curve():
     """The paper's learner reproduces the curve recorded on another machine: the untrained policy's
     return to 1e-12 (no learning run has happened yet), the learnt ones within the table's rounding

@@ -103,7 +103,10 @@ def _add_sweep_options(
         help="shared: every run is evaluated on the same episodes; per_seed: seed k's run on its own (default shared)",
     )
     parser.add_argument(
-        "--configs", type=Path, default=None, help="zoo config folder (default: the zoo_configs installed with the package)"
+        "--configs",
+        type=Path,
+        default=None,
+        help="zoo config folder (default: the zoo_configs installed with the package)",
     )
 
 
