@@ -34,6 +34,7 @@ from sb3_rkhs import RKHSSAC, RKHSActorCritic
 from sb3_rkhs.experiments.timing import best_time
 
 C_TIMER = r"""
+#define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <time.h>
 #include "policy.h"

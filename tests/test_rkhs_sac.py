@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
-from scipy.linalg import cholesky
+from scipy.linalg import cholesky, solve_triangular
 
 from sb3_rkhs import RKHSSAC
 from sb3_rkhs.rkhs_sac.policies import SQUASH_EPS, KernelActor
@@ -110,6 +110,34 @@ def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_
     header = (tmp_path / "progress.csv").read_text().splitlines()[0].split(",")
     assert {"train/actor_loss", "train/critic_loss", "train/ent_coef", "train/n_centres"} <= set(header)
     assert np.all(np.isfinite(model.actor.theta.detach().numpy()))
+
+
+def test_the_cached_coefficients_follow_every_step_growth_and_load(tmp_path):
+    """α = L⁻ᵀ θ is cached between changes: after gradient steps, dictionary growth and a load it is
+    the direct triangular solve of the arrays as they are."""
+    model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=50, centre_interval=2)
+    actor = model.actor
+
+    def direct(a: KernelActor) -> np.ndarray:
+        n = a.n_centres
+        return solve_triangular(a._np("chol")[:n, :n], a._np("theta")[:n], lower=True, trans="T")
+
+    sizes = []
+    for _ in range(3):
+        model.learn(40, reset_num_timesteps=False)
+        sizes.append(actor.n_centres)
+        np.testing.assert_array_equal(actor.coefficients(), direct(actor))
+    assert sizes[0] < sizes[1] < sizes[2]
+    before = actor.coefficients().copy()
+    model.actor.optimizer.step()  # a step with the last gradients changes θ, hence α
+    assert not np.array_equal(actor.coefficients(), before)
+    np.testing.assert_array_equal(actor.coefficients(), direct(actor))
+    model.save(tmp_path / "m.zip")
+    loaded = RKHSSAC.load(tmp_path / "m.zip")
+    np.testing.assert_array_equal(loaded.actor.coefficients(), actor.coefficients())
+    fresh = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=1)
+    fresh.policy.load_state_dict(model.policy.state_dict())
+    np.testing.assert_array_equal(fresh.actor.coefficients(), actor.coefficients())
 
 
 @pytest.mark.reproducibility

@@ -87,7 +87,8 @@ class RunResult:
 def execute(job: Job) -> RunResult:
     """Train one job and return its curve; any exception becomes a failed result with its traceback.
 
-    Torch runs single-threaded: the sweep runs one job per core.
+    Torch and the BLAS (numpy's, scipy's) run single-threaded: the sweep runs one job per core, so
+    that a job's wall time does not depend on what runs beside it.
 
     :param job: the job
     """
@@ -95,8 +96,10 @@ def execute(job: Job) -> RunResult:
     host = platform.node()
     try:
         import torch
+        from threadpoolctl import threadpool_limits
 
         torch.set_num_threads(1)
+        threadpool_limits(limits=1)
         import sb3_rkhs  # noqa: F401  (registers the rkhs/* envs in this worker)
         from sb3_rkhs.experiments.configs import build_model
         from sb3_rkhs.experiments.curves import CurveCallback

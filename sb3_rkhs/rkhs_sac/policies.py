@@ -104,15 +104,23 @@ class KernelActor(nn.Module):
             self.register_buffer(name, th.zeros(shape, dtype=th.float64))
         self.feature_std.fill_(1.0)
         self._kernel: ScalarKernel | None = None
+        self._coefficients: tuple[tuple[int, ...], np.ndarray] | None = None
+        self._n_grown = 0
+        self._views: dict[str, np.ndarray] = {}
 
     # ----------------------------------------------------------------- numpy views of the arrays
     def _np(self, name: str) -> np.ndarray:
-        return getattr(self, name).detach().numpy()
+        """A numpy view of an array (kept while the tensor's storage stays the same)."""
+        tensor = getattr(self, name)
+        view = self._views.get(name)
+        if view is None or view.ctypes.data != tensor.data_ptr() or view.shape != tuple(tensor.shape):
+            view = self._views[name] = tensor.detach().numpy()
+        return view
 
     @property
     def n_centres(self) -> int:
         """The number of centres in the dictionary."""
-        return int(self.n_centres_[0])
+        return int(self._np("n_centres_")[0])
 
     @property
     def initialized(self) -> bool:
@@ -133,11 +141,20 @@ class KernelActor(nn.Module):
         return self._np("centres")[: self.n_centres]
 
     def coefficients(self) -> np.ndarray:
-        """(n, m) α = L⁻ᵀ θ, the kernel part's coefficients on the centres."""
+        """(n, m) α = L⁻ᵀ θ, the kernel part's coefficients on the centres.
+
+        Computed once per change of θ, of the factor or of the dictionary (the arrays' torch version
+        counters, which every optimizer step and state-dict load advances, and the dictionary's
+        growth count), so that acting between two gradient steps solves nothing.
+        """
         n = self.n_centres
         if n == 0:
             return np.zeros((0, self.action_dim))
-        return solve_triangular(self._np("chol")[:n, :n], self._np("theta")[:n], lower=True, trans="T")
+        key = (self.theta._version, self.chol._version, self.n_centres_._version, n, self._n_grown)
+        if self._coefficients is None or self._coefficients[0] != key:
+            alpha = solve_triangular(self._np("chol")[:n, :n], self._np("theta")[:n], lower=True, trans="T")
+            self._coefficients = (key, alpha)
+        return self._coefficients[1]
 
     def initialize(self, observations: np.ndarray) -> None:
         """Take the bandwidth and the linear part's standardisation from states (no-op once taken).
@@ -227,7 +244,8 @@ class KernelActor(nn.Module):
                 break
             chol[n, :n], chol[n, n] = row, np.sqrt(residual)
             centres[n], theta[n] = candidates[j], 0.0
-            self.n_centres_[0] = n + 1
+            self._np("n_centres_")[0] = n + 1
+            self._n_grown += 1
             added += 1
         return added
 
