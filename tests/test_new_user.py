@@ -45,3 +45,19 @@ def test_the_repr_names_sigmas_units():
     assert f"sigma_action_units={np.round(sigma, 4).tolist()}" in text
     assert f"sigma_fraction_of_half_range={np.round(sigma / 2.0, 4).tolist()}" in text
     assert np.allclose(sigma, 2.0)  # sigma_init=1.0 is one half-range
+
+
+def test_the_sweep_help_says_where_the_default_configs_are():
+    import subprocess
+    import sys
+
+    for command in ("suite", "paper", "budget"):
+        run = subprocess.run(
+            [sys.executable, "-m", "sb3_rkhs.experiments", command, "--help"],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        text = " ".join(run.stdout.split())
+        assert "folder (default: the zoo_configs installed with the package)" in text, text
+        assert "repository" not in text
