@@ -93,6 +93,8 @@ def test_the_dictionary_is_an_incremental_cholesky_of_its_gram_and_keeps_its_bud
     gram = actor.kernel(centres)
     gram = gram + 1e-6 * np.diag(np.diag(gram))  # the relative jitter on the diagonal
     np.testing.assert_allclose(actor.chol.detach().numpy(), cholesky(gram, lower=True), rtol=1e-8, atol=1e-10)
+    inverse = actor.chol_inv.detach().numpy()
+    np.testing.assert_allclose(inverse @ actor.chol.detach().numpy(), np.eye(inverse.shape[0]), atol=1e-8)
     # the most novel state comes first: a far-away state is picked over states near the centres
     fresh = KernelActor(obs_dim=3, action_dim=2, max_centres=3)
     fresh.initialize(states)
@@ -120,18 +122,18 @@ def test_the_cached_coefficients_follow_every_step_growth_and_load(tmp_path):
 
     def direct(a: KernelActor) -> np.ndarray:
         n = a.n_centres
-        return solve_triangular(a._np("chol")[:n, :n], a._np("theta")[:n], lower=True, trans="T")
+        return solve_triangular(a._np("chol")[:n, :n], a._np("theta")[:n], lower=True, trans="T")  # α = L⁻ᵀ θ
 
     sizes = []
     for _ in range(3):
         model.learn(40, reset_num_timesteps=False)
         sizes.append(actor.n_centres)
-        np.testing.assert_array_equal(actor.coefficients(), direct(actor))
+        np.testing.assert_allclose(actor.coefficients(), direct(actor), rtol=1e-9, atol=1e-9)
     assert sizes[0] < sizes[1] < sizes[2]
     before = actor.coefficients().copy()
     model.actor.optimizer.step()  # a step with the last gradients changes θ, hence α
     assert not np.array_equal(actor.coefficients(), before)
-    np.testing.assert_array_equal(actor.coefficients(), direct(actor))
+    np.testing.assert_allclose(actor.coefficients(), direct(actor), rtol=1e-9, atol=1e-9)
     model.save(tmp_path / "m.zip")
     loaded = RKHSSAC.load(tmp_path / "m.zip")
     np.testing.assert_array_equal(loaded.actor.coefficients(), actor.coefficients())

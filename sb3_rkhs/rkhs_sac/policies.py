@@ -11,8 +11,10 @@ The kernel part is held in an orthonormal basis of the dictionary's span: with K
 incremental Cholesky factor, so adding a centre changes no earlier coordinate), α = L⁻ᵀ θ and the
 RKHS norm of the kernel part is ‖θ‖. In these coordinates the Euclidean gradient of a loss of μ
 on a batch is the RKHS functional gradient (1/B) Σ_t K(s_t, ·) g_t projected onto the span of the
-dictionary: L⁻¹ κ(C, S) G / B. The actor computes it in numpy (no autograd); its arrays are torch
-parameters and buffers of fixed shape only so that SB3's save format, and torch's Adam, hold them.
+dictionary: L⁻¹ κ(C, S) G / B. L⁻¹ is kept beside L (bordered like it when a centre is added, in
+O(n²)), so that a step multiplies by it instead of solving. The actor computes in numpy (no
+autograd); its arrays are torch parameters and buffers of fixed shape only so that SB3's save
+format, and torch's Adam, hold them.
 """
 
 from typing import Any
@@ -20,7 +22,6 @@ from typing import Any
 import numpy as np
 import torch as th
 from gymnasium import spaces
-from scipy.linalg import solve_triangular
 from stable_baselines3.common.policies import BasePolicy, ContinuousCritic
 from stable_baselines3.common.preprocessing import get_action_dim
 from stable_baselines3.common.torch_layers import FlattenExtractor
@@ -66,6 +67,7 @@ class KernelActor(nn.Module):
 
     centres: th.Tensor
     chol: th.Tensor
+    chol_inv: th.Tensor
     bandwidth: th.Tensor
     feature_mean: th.Tensor
     feature_std: th.Tensor
@@ -98,7 +100,8 @@ class KernelActor(nn.Module):
         self.linear_weights = nn.Parameter(th.zeros(d + 1, m, dtype=th.float64), requires_grad=False)
         self.log_std = nn.Parameter(th.full((m,), float(np.log(sigma_init)), dtype=th.float64), requires_grad=False)
         for name, shape in (
-            ("centres", (max_centres, d)), ("chol", (max_centres, max_centres)), ("bandwidth", (d,)),
+            ("centres", (max_centres, d)), ("chol", (max_centres, max_centres)),
+            ("chol_inv", (max_centres, max_centres)), ("bandwidth", (d,)),
             ("feature_mean", (d,)), ("feature_std", (d,)), ("n_centres_", (1,)),
         ):  # fmt: skip
             self.register_buffer(name, th.zeros(shape, dtype=th.float64))
@@ -150,9 +153,9 @@ class KernelActor(nn.Module):
         n = self.n_centres
         if n == 0:
             return np.zeros((0, self.action_dim))
-        key = (self.theta._version, self.chol._version, self.n_centres_._version, n, self._n_grown)
+        key = (self.theta._version, self.chol_inv._version, self.n_centres_._version, n, self._n_grown)
         if self._coefficients is None or self._coefficients[0] != key:
-            alpha = solve_triangular(self._np("chol")[:n, :n], self._np("theta")[:n], lower=True, trans="T")
+            alpha = self._np("chol_inv")[:n, :n].T @ self._np("theta")[:n]
             self._coefficients = (key, alpha)
         return self._coefficients[1]
 
@@ -230,7 +233,8 @@ class KernelActor(nn.Module):
         """
         added = 0
         kernel = self.kernel
-        chol, centres, theta = self._np("chol"), self._np("centres"), self._np("theta")
+        chol, inverse = self._np("chol"), self._np("chol_inv")
+        centres, theta = self._np("centres"), self._np("theta")
         for _ in range(n_new):
             n = self.n_centres
             if n >= self.max_centres:
@@ -238,11 +242,14 @@ class KernelActor(nn.Module):
             cross = kernel(candidates, centres[:n]) if n else np.zeros((candidates.shape[0], 0))
             j = int(np.argmin(cross.max(axis=1))) if n else 0
             diag = float(kernel(candidates[j : j + 1])[0, 0]) * (1.0 + DICTIONARY_JITTER)
-            row = solve_triangular(chol[:n, :n], cross[j], lower=True) if n else np.zeros(0)
+            row = inverse[:n, :n] @ cross[j] if n else np.zeros(0)  # L⁻¹ κ(C, c)
             residual = diag - float(row @ row)
             if residual <= DICTIONARY_JITTER * diag:  # dependent on the dictionary: nothing new to add
                 break
-            chol[n, :n], chol[n, n] = row, np.sqrt(residual)
+            pivot = np.sqrt(residual)
+            chol[n, :n], chol[n, n] = row, pivot
+            # the bordered factor's inverse: its new row is [−(row L⁻¹) / pivot, 1 / pivot]
+            inverse[n, :n], inverse[n, n] = -(row @ inverse[:n, :n]) / pivot, 1.0 / pivot
             centres[n], theta[n] = candidates[j], 0.0
             self._np("n_centres_")[0] = n + 1
             self._n_grown += 1
@@ -280,7 +287,7 @@ class KernelActor(nn.Module):
         n = self.n_centres
         if n > 0:
             projected = (self.gram(observations) if gram is None else gram).T @ g / batch
-            grad_theta[:n] = solve_triangular(self._np("chol")[:n, :n], projected, lower=True)
+            grad_theta[:n] = self._np("chol_inv")[:n, :n] @ projected
         grad_linear = (
             self.linear_features(observations).T @ g / batch
             if self.linear
