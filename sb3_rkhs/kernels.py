@@ -129,6 +129,33 @@ KERNELS: dict[str, KernelForm] = {
 }
 
 
+def gemm_sqeuclidean(X: np.ndarray, Y: np.ndarray, Y_sq_norms: np.ndarray | None = None) -> np.ndarray:
+    """Squared Euclidean distances ‖x − y‖² = ‖x‖² + ‖y‖² − 2 xᵀy by one matrix product (as
+    scikit-learn's ``euclidean_distances``), clipped at 0.
+
+    Faster than ``cdist`` for more than a few dimensions; the rounding error grows with ‖x‖² and
+    ‖y‖², so the inputs should be centred and scaled first (it is then ~1e-15 of a typical distance).
+
+    :param X: (n_x, d) inputs
+    :param Y: (n_y, d) inputs
+    :param Y_sq_norms: (n_y,) ‖y‖², when already computed
+    :return: (n_x, n_y) squared distances
+    """
+    y_sq = np.einsum("ij,ij->i", Y, Y) if Y_sq_norms is None else Y_sq_norms
+    sq = np.einsum("ij,ij->i", X, X)[:, None] + y_sq[None, :]
+    sq -= 2.0 * (X @ Y.T)
+    return np.maximum(sq, 0.0, out=sq)
+
+
+#: the kernels whose profile is a function of the squared Euclidean distance (``gemm_sqeuclidean`` serves them),
+#: and the transform of the squared distance their profile takes
+SQEUCLIDEAN_PROFILES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+    "rbf": _rbf_profile,
+    "gaussian": _rbf_profile,
+    "matern32": lambda sq: _matern32_profile(np.sqrt(sq)),
+}
+
+
 def pairwise_kernel(
     name: str, X: np.ndarray, Y: np.ndarray | None = None, bandwidth: float | np.ndarray = 1.0
 ) -> np.ndarray:

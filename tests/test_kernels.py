@@ -187,3 +187,15 @@ def test_separable_kernel_validation():
     B = np.array([[1.0, 0.5 + 1e-12], [0.5, 0.25]])
     kernel = SeparableKernel(scalar, B)
     np.testing.assert_array_equal(kernel.B, kernel.B.T)
+
+
+def test_gemm_squared_distances_match_cdist():
+    from scipy.spatial.distance import cdist
+
+    from sb3_rkhs.kernels import gemm_sqeuclidean
+
+    rng = np.random.default_rng(0)
+    X, Y = rng.normal(size=(40, 7)), rng.normal(size=(30, 7))
+    np.testing.assert_allclose(gemm_sqeuclidean(X, Y), cdist(X, Y, "sqeuclidean"), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(gemm_sqeuclidean(X, Y, np.sum(Y * Y, axis=1)), cdist(X, Y, "sqeuclidean"), atol=1e-12)
+    assert np.all(gemm_sqeuclidean(X, X) >= 0) and np.allclose(np.diag(gemm_sqeuclidean(X, X)), 0, atol=1e-12)

@@ -253,3 +253,16 @@ def test_rkhs_sac_is_a_zoo_algorithm_with_a_sampler_and_sweep_configs():
     assert isinstance(built.model, RKHSSAC) and built.n_timesteps == 300
     defaults = resolve_config("rkhs_sac", "Swimmer-v5", default_config_dir(), timesteps=300, config_set="defaults")
     assert defaults.hyperparams["policy"] == "RKHSSACPolicy"
+
+
+@pytest.mark.parametrize("kernel", ["rbf", "matern32", "laplacian"])
+def test_the_actors_gram_is_the_kernel_of_states_and_centres(kernel):
+    rng = np.random.default_rng(3)
+    actor = KernelActor(obs_dim=5, action_dim=2, max_centres=40, kernel=kernel)
+    states = 10.0 + 3.0 * rng.normal(size=(300, 5))  # far from 0: the centring must absorb the offset
+    actor.initialize(states)
+    actor.grow(states, 30)
+    expected = actor.kernel(states[:50], actor.centres_array())
+    np.testing.assert_allclose(actor.gram(states[:50]), expected, rtol=1e-12, atol=1e-13)
+    actor.grow(states, 5)  # the cached centres follow the dictionary
+    np.testing.assert_allclose(actor.gram(states[:50]), actor.kernel(states[:50], actor.centres_array()), atol=1e-13)

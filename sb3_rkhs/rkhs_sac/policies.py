@@ -33,7 +33,7 @@ from sb3_rkhs.common.critic import standardised_features
 from sb3_rkhs.common.policies import LOG_2PI, check_box_spaces, check_observation
 from sb3_rkhs.common.validation import check_int, check_positive
 from sb3_rkhs.export import ExportablePolicy, PolicyForm
-from sb3_rkhs.kernels import KERNELS, ScalarKernel
+from sb3_rkhs.kernels import KERNELS, SQEUCLIDEAN_PROFILES, ScalarKernel, gemm_sqeuclidean
 
 #: SB3's guard inside log(1 − tanh(u)²), so that the log-density stays finite where tanh saturates
 SQUASH_EPS = 1e-6
@@ -110,6 +110,7 @@ class KernelActor(nn.Module):
         self._coefficients: tuple[tuple[int, ...], np.ndarray] | None = None
         self._n_grown = 0
         self._views: dict[str, np.ndarray] = {}
+        self._scaled_centres: tuple[tuple[int, ...], np.ndarray, np.ndarray] | None = None
 
     # ----------------------------------------------------------------- numpy views of the arrays
     def _np(self, name: str) -> np.ndarray:
@@ -177,8 +178,29 @@ class KernelActor(nn.Module):
 
     # ----------------------------------------------------------------- the policy
     def gram(self, observations: np.ndarray) -> np.ndarray:
-        """κ(S, C), the (N, n) kernel block of states and the dictionary (computed once per minibatch)."""
-        return self.kernel(observations, self.centres_array())
+        """κ(S, C), the (N, n) kernel block of states and the dictionary (computed once per minibatch).
+
+        The RBF and Matérn kernels take their squared distances by one matrix product on states
+        centred at the linear part's mean and scaled by the bandwidth (the centres' side is cached
+        until the dictionary changes); the Laplacian takes ``cdist``'s.
+        """
+        centres = self.centres_array()
+        profile = SQEUCLIDEAN_PROFILES.get(self.kernel_name)
+        if profile is None or centres.shape[0] == 0:
+            return self.kernel(observations, centres)
+        mean, bandwidth = self._np("feature_mean"), self._np("bandwidth")
+        key = (
+            centres.shape[0],
+            self._n_grown,
+            self.centres._version,
+            self.bandwidth._version,
+            self.feature_mean._version,
+        )
+        if self._scaled_centres is None or self._scaled_centres[0] != key:
+            scaled = (centres - mean) / bandwidth
+            self._scaled_centres = (key, scaled, np.einsum("ij,ij->i", scaled, scaled))
+        _, scaled, sq_norms = self._scaled_centres
+        return profile(gemm_sqeuclidean((observations - mean) / bandwidth, scaled, sq_norms))
 
     def mean(self, observations: np.ndarray, gram: np.ndarray | None = None) -> np.ndarray:
         """μ(S), the (N, m) pre-squash means (0 before the first training step).
