@@ -42,12 +42,15 @@ class Target:
     :param budget: env steps per run
     :param threshold: the median final undiscounted return to reach
     :param note: how the threshold was set
+    :param kernel_algo: the kernel learner's ``algo:set`` when it is not the table's (the task's tuned
+        entry may be another learner's)
     """
 
     env_id: str
     budget: int
     threshold: float
     note: str
+    kernel_algo: str | None = None
 
 
 SWINGUP_OPTIMUM = REFERENCE_OPTIMA["rkhs/PendulumSwingup-v0"]["undiscounted"]
@@ -70,7 +73,7 @@ ZOO = (
     Target("Pendulum-v1", 20_000, -200.0, "≥ −200"),
     Target("InvertedDoublePendulum-v5", 100_000, 5000.0, "≥ 5000"),
     Target("MountainCarContinuous-v0", 20_000, 90.0, "≥ 90"),
-    Target("rkhs/MountainCar-v0", 100_000, 0.9 * MOUNTAINCAR_OPTIMUM, "≥ 90% of the DP optimum"),
+    Target("rkhs/MountainCar-v0", 100_000, 0.9 * MOUNTAINCAR_OPTIMUM, "≥ 90% of the DP optimum", "rkhs2:zoo"),
     Target("rkhs/Quadcopter-v0", 30_000, 37.0, "≥ 37 (a hand P-controller's return)"),
 )
 
@@ -87,6 +90,12 @@ EVAL_EPISODES = {"rkhs/MountainCar-v0": 1000}
 def results_folder(root: Path, table: str, target: Target) -> Path:
     """Each (table, task, budget) has its own results folder (the same task may have two budgets)."""
     return root / table / f"{short_name(target.env_id)}_{target.budget // 1000}k"
+
+
+def specs_of(table: str, target: Target) -> tuple[str, str]:
+    """The kernel learner's and PPO's ``algo:set`` on one target."""
+    kernel, ppo = ALGOS[table]
+    return (target.kernel_algo or kernel), ppo
 
 
 def runs(root: Path, table: str, target: Target, spec: str) -> list[Run]:
@@ -113,7 +122,7 @@ def table_text(root: Path, table: str, targets: tuple[Target, ...]) -> str:
         "|---|---:|---|---:|---:|---|---:|---:|---|---|---|",
     ]
     for target in targets:
-        rkhs, ppo = ALGOS[table]
+        rkhs, ppo = specs_of(table, target)
         r_med, r_sec, r_text = cell(runs(root, table, target, rkhs))
         p_med, p_sec, p_text = cell(runs(root, table, target, ppo))
         s_med, s_sec, _ = cell(runs(root, table, target, SAC[table]))
@@ -125,8 +134,9 @@ def table_text(root: Path, table: str, targets: tuple[Target, ...]) -> str:
             faster = p_sec is None or r_sec <= p_sec
             verdict = ("PASS" if reached and faster else "FAIL") + ("" if faster else " (slower than PPO)")
         fmt = lambda v: "—" if v is None else f"{v:.1f}"  # noqa: E731
+        task = f"{target.env_id} ({rkhs})" if target.kernel_algo else target.env_id
         lines.append(
-            f"| {target.env_id} | {target.budget // 1000}k | {r_text} | {fmt(r_med)} | {fmt(r_sec)} | {p_text} | "
+            f"| {task} | {target.budget // 1000}k | {r_text} | {fmt(r_med)} | {fmt(r_sec)} | {p_text} | "
             f"{fmt(p_med)} | {fmt(p_sec)} | {sac} | {target.note} ({target.threshold:.1f}) | {verdict} |"
         )
     return "\n".join(lines)
@@ -161,7 +171,7 @@ def main() -> None:
                     eval_every=max(1, target.budget // args.evals),
                     eval_episodes=EVAL_EPISODES.get(target.env_id, args.eval_episodes),
                 )
-                specs = [tuple(spec.split(":")) for spec in ALGOS[table]]
+                specs = [tuple(spec.split(":")) for spec in specs_of(table, target)]
                 jobs = env_grid([target.env_id], specs, args.seeds, config_dir, **common)
                 on_sac = target.env_id in args.sac.split(",") if args.sac else target.budget <= 30_000
                 if on_sac:
