@@ -102,6 +102,23 @@ class PolicyForm:
         self.feature_mean, self.feature_std = arrays["feature_mean"], arrays["feature_std"]
         self.clip, self.tie_tolerance = float(clip), float(tie_tolerance)
 
+    @classmethod
+    def constant(
+        cls, kernel: str, obs_dim: int, offset: np.ndarray, head: str, low: np.ndarray, high: np.ndarray
+    ) -> "PolicyForm":
+        """The form of a policy without centres or linear part yet (before its first update): the constant output
+        ``offset`` through the head.
+
+        :param kernel: the policy's kernel (unused by the form, kept in it)
+        :param obs_dim: d
+        :param offset: (m,) the constant output
+        :param head: ``"clip"`` or ``"tanh"``
+        :param low: (m,) the action box's lower bounds
+        :param high: (m,) its upper bounds
+        """
+        m = np.shape(offset)[0]
+        return cls(kernel, np.ones(obs_dim), np.zeros((0, obs_dim)), np.zeros((0, m)), offset, head, low, high)
+
     @property
     def obs_dim(self) -> int:
         """d, the observation dimension."""

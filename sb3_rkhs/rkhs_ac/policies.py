@@ -231,7 +231,7 @@ class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
         d, m = self.obs_dim, self.action_dim
         box: dict[str, Any] = dict(offset=self.action_centre, head="clip", low=self.action_low, high=self.action_high)
         if self.expansion is None or self.kernel is None:  # h = 0 before the first update
-            return PolicyForm(self.kernel_name, np.ones(d), np.zeros((0, d)), np.zeros((0, m)), **box)
+            return PolicyForm.constant(self.kernel_name, d, **box)
         return PolicyForm(
             self.kernel.scalar.name, self.kernel.scalar.bandwidth_for(d), self.expansion.centres,
             self.expansion.coefs @ self.kernel.B, **box,

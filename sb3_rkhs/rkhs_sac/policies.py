@@ -121,6 +121,12 @@ class KernelActor(nn.Module):
             view = self._views[name] = tensor.detach().numpy()
         return view
 
+    def _state_key(self, *names: str) -> tuple[int, ...]:
+        """A key that changes whenever the named arrays or the dictionary change: their torch version
+        counters (advanced by every optimizer step and state-dict load) and the dictionary's growth
+        count (growth writes through numpy views, which the counters do not see)."""
+        return (self._n_grown, *(getattr(self, name)._version for name in names))
+
     @property
     def n_centres(self) -> int:
         """The number of centres in the dictionary."""
@@ -147,14 +153,13 @@ class KernelActor(nn.Module):
     def coefficients(self) -> np.ndarray:
         """(n, m) α = L⁻ᵀ θ, the kernel part's coefficients on the centres.
 
-        Computed once per change of θ, of the factor or of the dictionary (the arrays' torch version
-        counters, which every optimizer step and state-dict load advances, and the dictionary's
-        growth count), so that acting between two gradient steps solves nothing.
+        Computed once per change of θ, of the factor or of the dictionary (:meth:`_state_key`), so that
+        acting between two gradient steps recomputes nothing.
         """
         n = self.n_centres
         if n == 0:
             return np.zeros((0, self.action_dim))
-        key = (self.theta._version, self.chol_inv._version, self.n_centres_._version, n, self._n_grown)
+        key = self._state_key("theta", "chol_inv", "n_centres_")
         if self._coefficients is None or self._coefficients[0] != key:
             alpha = self._np("chol_inv")[:n, :n].T @ self._np("theta")[:n]
             self._coefficients = (key, alpha)
@@ -189,13 +194,7 @@ class KernelActor(nn.Module):
         if profile is None or centres.shape[0] == 0:
             return self.kernel(observations, centres)
         mean, bandwidth = self._np("feature_mean"), self._np("bandwidth")
-        key = (
-            centres.shape[0],
-            self._n_grown,
-            self.centres._version,
-            self.bandwidth._version,
-            self.feature_mean._version,
-        )
+        key = self._state_key("centres", "n_centres_", "bandwidth", "feature_mean")
         if self._scaled_centres is None or self._scaled_centres[0] != key:
             scaled = (centres - mean) / bandwidth
             self._scaled_centres = (key, scaled, np.einsum("ij,ij->i", scaled, scaled))
@@ -439,7 +438,7 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
         low, high = self.action_space.low, self.action_space.high
         box: dict[str, Any] = dict(offset=np.zeros(m), head="tanh", low=low, high=high)
         if not actor.initialized:  # μ = 0 before the first training step
-            return PolicyForm(actor.kernel_name, np.ones(d), np.zeros((0, d)), np.zeros((0, m)), **box)
+            return PolicyForm.constant(actor.kernel_name, d, **box)
         return PolicyForm(
             actor.kernel_name, actor.kernel.bandwidth_for(d), actor.centres_array(), actor.coefficients(), **box,
             linear_weights=actor._np("linear_weights") if actor.linear else np.zeros((0, m)),

@@ -233,10 +233,10 @@ class ParametricPolicy(StateBandwidthMixin, BaseGaussianPolicy):
 
     def export_form(self) -> PolicyForm:
         """The mean c + κ(s, C) W clipped to the action box, as arrays (see :mod:`sb3_rkhs.export`)."""
-        d, m = self.obs_dim, self.action_dim
+        d = self.obs_dim
         box: dict[str, Any] = dict(offset=self.action_centre, head="clip", low=self.action_low, high=self.action_high)
         if self.kernel is None or self.centres is None:  # h = 0 until the first batch resolves them
-            return PolicyForm(self.kernel_name, np.ones(d), np.zeros((0, d)), np.zeros((0, m)), **box)
+            return PolicyForm.constant(self.kernel_name, d, **box)
         return PolicyForm(self.kernel.name, self.kernel.bandwidth_for(d), self.centres, self.weights, **box)
 
     # ----------------------------------------------------------------- state dict
