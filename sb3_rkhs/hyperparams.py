@@ -167,6 +167,7 @@ def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         "policy_kwargs": {
             "bandwidth_scale": float(sampled["bandwidth_scale"]),
             "sigma_init": float(sampled["sigma_init"]),
+            "state_dependent_std": bool(sampled["state_dependent_std"]),
         },
         "gamma": 1.0 - float(sampled["one_minus_gamma"]),
         "learning_rate": float(sampled["learning_rate"]),
@@ -182,7 +183,8 @@ def sample_rkhs_sac_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
     """Sample RKHSSAC's hyperparameters: γ, the critics' and the actor's steps, the dictionary's budget
-    and growth, the minibatch, the random warm-up, the bandwidth scale and the initial σ.
+    and growth, the minibatch, the random warm-up, the bandwidth scale, the initial σ and whether σ
+    depends on the state.
 
     :param trial: the Optuna trial
     :param n_actions: action dimension (unused; part of rl_zoo3's sampler signature)
@@ -200,6 +202,7 @@ def sample_rkhs_sac_params(
         "learning_starts": trial.suggest_categorical("learning_starts", [100, 1000, 5000]),
         "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
         "sigma_init": trial.suggest_float("sigma_init", 0.1, 2.0, log=True),
+        "state_dependent_std": trial.suggest_categorical("state_dependent_std", [False, True]),
     }
     trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
     return convert_rkhs_sac_params(sampled)

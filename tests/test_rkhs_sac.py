@@ -55,7 +55,9 @@ def test_the_functional_gradient_of_the_actor_objective_matches_finite_differenc
     mean = actor.mean(obs)
     actions = np.tanh(mean + np.exp(actor.log_std.detach().numpy()) * noise)
     action_gradient = -6.0 * (actions - target)  # ∂Q/∂a
-    g, grad_theta, grad_linear, grad_log_std = actor.loss_gradients(obs, noise, actions, action_gradient, alpha)
+    g, gradients = actor.loss_gradients(obs, noise, actions, action_gradient, alpha)
+    grad_theta, grad_linear, grad_log_std = gradients["theta"], gradients["linear_weights"], gradients["log_std"]
+    assert set(gradients) == {"theta", "linear_weights", "log_std"}
     n = actor.n_centres
     centres, chol = actor.centres_array(), actor.chol.detach().numpy()[:n, :n]
     beta = rng.normal(size=(n, 2))
@@ -79,6 +81,55 @@ def test_the_functional_gradient_of_the_actor_objective_matches_finite_differenc
             - actor_objective(actor, obs, noise, q, alpha, log_std_shift=-shift)
         ) / (2 * eps)
         assert grad_log_std[k] == pytest.approx(numeric_sigma, rel=1e-6, abs=1e-9)
+
+
+def test_the_state_dependent_log_std_gradient_matches_finite_differences():
+    """With ``state_dependent_std``, log σ(s) = log_std + κ(s, C) β: the objective's derivative along a
+    random direction κ(·, C) b of the log-std expansion (and along the mean) matches the analytic
+    coordinates; a state whose log σ is clipped contributes nothing."""
+    rng = np.random.default_rng(3)
+    actor = KernelActor(obs_dim=3, action_dim=2, max_centres=10, state_dependent_std=True)
+    states = rng.normal(size=(200, 3))
+    actor.initialize(states)
+    actor.grow(states, 6)
+    n = actor.n_centres
+    with th.no_grad():
+        actor.theta[:n] = th.from_numpy(rng.normal(size=(n, 2)))
+        actor.log_std_theta[:n] = th.from_numpy(0.5 * rng.normal(size=(n, 2)))
+        actor.log_std[:] = th.tensor([-0.3, 0.2], dtype=th.float64)
+    obs, noise = states[:16], rng.normal(size=(16, 2))
+    log_std = actor.log_std_at(obs)
+    assert log_std.shape == (16, 2) and np.ptp(log_std[:, 0]) > 0.1  # it does depend on the state
+    target, alpha = np.array([0.4, -0.2]), 0.3
+
+    def objective(mean_shift, log_std_shift):
+        ls = np.clip(actor.log_std_at(obs) + log_std_shift, -5.0, 2.0)
+        actions = np.tanh(actor.mean(obs) + mean_shift + np.exp(ls) * noise)
+        log_prob = -0.5 * np.sum(noise**2, 1) - np.sum(ls, 1) - np.log(2 * np.pi)
+        log_prob -= np.sum(np.log(1 - actions**2 + SQUASH_EPS), axis=1)
+        return float(np.mean(alpha * log_prob + 3.0 * np.sum((actions - target) ** 2, axis=1)))
+
+    actions = np.tanh(actor.mean(obs) + np.exp(log_std) * noise)
+    g, gradients = actor.loss_gradients(obs, noise, actions, -6.0 * (actions - target), alpha)
+    chol = actor.chol.detach().numpy()[:n, :n]
+    b = rng.normal(size=(n, 2))
+    direction = actor.kernel(obs, actor.centres_array()) @ b
+    eps, zero = 1e-6, np.zeros((16, 2))
+    numeric = (objective(zero, eps * direction) - objective(zero, -eps * direction)) / (2 * eps)
+    analytic = float(np.sum(gradients["log_std_theta"][:n] * (chol.T @ b)))
+    assert analytic == pytest.approx(numeric, rel=1e-6, abs=1e-9)
+    numeric_mean = (objective(eps * direction, zero) - objective(-eps * direction, zero)) / (2 * eps)
+    assert float(np.sum(gradients["theta"][:n] * (chol.T @ b))) == pytest.approx(numeric_mean, rel=1e-6, abs=1e-9)
+    for k in range(2):
+        shift = np.zeros((16, 2))
+        shift[:, k] = eps
+        numeric_base = (objective(zero, shift) - objective(zero, -shift)) / (2 * eps)
+        assert gradients["log_std"][k] == pytest.approx(numeric_base, rel=1e-6, abs=1e-9)
+    # clipped: a log σ far above the bound has no gradient
+    with th.no_grad():
+        actor.log_std[:] = th.tensor([10.0, 10.0], dtype=th.float64)
+    _, clipped = actor.loss_gradients(obs, noise, actions, -6.0 * (actions - target), alpha)
+    assert np.all(clipped["log_std_theta"] == 0) and np.all(clipped["log_std"] == 0)
 
 
 def test_the_dictionary_is_an_incremental_cholesky_of_its_gram_and_keeps_its_budget():
@@ -143,13 +194,18 @@ def test_the_cached_coefficients_follow_every_step_growth_and_load(tmp_path):
 
 
 @pytest.mark.reproducibility
-def test_save_load_with_and_without_the_replay_buffer_and_resume_equals_uninterrupted(tmp_path):
+@pytest.mark.parametrize("state_dependent_std", [False, True])
+def test_save_load_with_and_without_the_replay_buffer_and_resume_equals_uninterrupted(tmp_path, state_dependent_std):
     """A model saved with its replay buffer and loaded continues exactly as the run that was not
-    interrupted. (SB3's replay buffer samples from numpy's global generator, which no SB3 model
-    saves: the test gives both continuations the same global state.)"""
+    interrupted, with a state-independent σ and with the log-std expansion. (SB3's replay buffer
+    samples from numpy's global generator, which no SB3 model saves: the test gives both
+    continuations the same global state.)"""
 
     def make():
-        return RKHSSAC("RKHSSACPolicy", PENDULUM, seed=3, learning_starts=100, max_centres=20, centre_interval=5)
+        return RKHSSAC(
+            "RKHSSACPolicy", PENDULUM, seed=3, learning_starts=100, max_centres=20, centre_interval=5,
+            policy_kwargs=dict(state_dependent_std=state_dependent_std),
+        )  # fmt: skip
 
     first = make().learn(200)
     global_state = np.random.get_state()  # noqa: NPY002 (SB3's buffer samples from it)
@@ -171,6 +227,9 @@ def test_save_load_with_and_without_the_replay_buffer_and_resume_equals_uninterr
     assert resumed.num_timesteps == first.num_timesteps == 400
     for name, value in first.policy.state_dict().items():
         np.testing.assert_array_equal(resumed.policy.state_dict()[name].numpy(), value.numpy(), err_msg=name)
+    assert ("actor.log_std_theta" in first.policy.state_dict()) == state_dependent_std
+    if state_dependent_std:  # the expansion learns: σ differs across states
+        assert np.ptp(first.actor.log_std_at(obs)[:, 0]) > 0
 
 
 def test_predict_is_numpy_and_clipped_to_the_box_and_refuses_bad_observations():
@@ -197,6 +256,8 @@ def test_bad_spaces_hyperparameters_and_files_get_clear_errors(tmp_path):
         ({"ent_coef": -1.0}, "ent_coef must be positive"),
         ({"policy_kwargs": {"kernel": "cosine"}}, "unknown kernel"),
         ({"policy_kwargs": {"sigma_init": 0.0}}, "sigma_init must be positive"),
+        ({"policy_kwargs": {"state_dependent_std": "yes"}}, "state_dependent_std must be True or False"),
+        ({"n_threads": 0}, "n_threads must be an integer >= 1"),
     ):
         with pytest.raises(ValueError, match=match):
             RKHSSAC("RKHSSACPolicy", PENDULUM, **kwargs)
@@ -248,6 +309,7 @@ def test_rkhs_sac_is_a_zoo_algorithm_with_a_sampler_and_sweep_configs():
     assert params == converter(trial.params)
     model = RKHSSAC("RKHSSACPolicy", PENDULUM, **params)
     assert model.max_centres == params["max_centres"] and model.actor.max_centres == params["max_centres"]
+    assert model.actor.state_dependent_std == params["policy_kwargs"]["state_dependent_std"]
     config = resolve_config("rkhs_sac", PENDULUM, default_config_dir(), timesteps=300)
     built = build_model(config, seed=0)
     assert isinstance(built.model, RKHSSAC) and built.n_timesteps == 300
@@ -266,3 +328,28 @@ def test_the_actors_gram_is_the_kernel_of_states_and_centres(kernel):
     np.testing.assert_allclose(actor.gram(states[:50]), expected, rtol=1e-12, atol=1e-13)
     actor.grow(states, 5)  # the cached centres follow the dictionary
     np.testing.assert_allclose(actor.gram(states[:50]), actor.kernel(states[:50], actor.centres_array()), atol=1e-13)
+
+
+def test_learn_limits_the_actors_blas_to_n_threads():
+    """``n_threads`` bounds numpy's BLAS inside ``learn`` (seen by a callback) and only there."""
+    from stable_baselines3.common.callbacks import BaseCallback
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    def blas_threads() -> set[int]:
+        return {pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"}
+
+    class Record(BaseCallback):
+        seen: set[int] = set()
+
+        def _on_step(self) -> bool:
+            self.seen |= blas_threads()
+            return True
+
+    with threadpool_limits(2, user_api="blas"):
+        outside = blas_threads()
+        if outside != {2}:
+            pytest.skip(f"this BLAS cannot run 2 threads ({outside})")
+        callback = Record()
+        RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=20, n_threads=1).learn(40, callback=callback)
+        assert callback.seen == {1}
+        assert blas_threads() == {2}

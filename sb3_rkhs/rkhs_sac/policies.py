@@ -63,6 +63,9 @@ class KernelActor(nn.Module):
         statistics are taken on
     :param linear: add the linear part Wᵀ f(s)
     :param sigma_init: the initial σ of the pre-squash Gaussian
+    :param state_dependent_std: log σ(s) = log_std + Σ_i κ(c_i, s) β_i on the same dictionary (its
+        coordinates in the same orthonormal basis, trained by the same functional gradient), instead
+        of one log σ for every state
     """
 
     centres: th.Tensor
@@ -83,6 +86,7 @@ class KernelActor(nn.Module):
         bandwidth_scale: float = 1.0,
         linear: bool = True,
         sigma_init: float = 1.0,
+        state_dependent_std: bool = False,
     ) -> None:
         super().__init__()
         if kernel not in KERNELS:
@@ -95,10 +99,15 @@ class KernelActor(nn.Module):
             raise ValueError(f"linear must be True or False, got {linear!r}")
         self.linear = bool(linear)
         self.sigma_init = check_positive("sigma_init", sigma_init)
+        if not isinstance(state_dependent_std, (bool, np.bool_)):
+            raise ValueError(f"state_dependent_std must be True or False, got {state_dependent_std!r}")
+        self.state_dependent_std = bool(state_dependent_std)
         m, d = action_dim, obs_dim
         self.theta = nn.Parameter(th.zeros(max_centres, m, dtype=th.float64), requires_grad=False)
         self.linear_weights = nn.Parameter(th.zeros(d + 1, m, dtype=th.float64), requires_grad=False)
         self.log_std = nn.Parameter(th.full((m,), float(np.log(sigma_init)), dtype=th.float64), requires_grad=False)
+        if self.state_dependent_std:  # log σ(s) = log_std + Σ_i κ(c_i, s) β_i, β = L⁻ᵀ log_std_theta
+            self.log_std_theta = nn.Parameter(th.zeros(max_centres, m, dtype=th.float64), requires_grad=False)
         for name, shape in (
             ("centres", (max_centres, d)), ("chol", (max_centres, max_centres)),
             ("chol_inv", (max_centres, max_centres)), ("bandwidth", (d,)),
@@ -107,7 +116,7 @@ class KernelActor(nn.Module):
             self.register_buffer(name, th.zeros(shape, dtype=th.float64))
         self.feature_std.fill_(1.0)
         self._kernel: ScalarKernel | None = None
-        self._coefficients: tuple[tuple[int, ...], np.ndarray] | None = None
+        self._coefficients: dict[str, tuple[tuple[int, ...], np.ndarray]] = {}
         self._n_grown = 0
         self._views: dict[str, np.ndarray] = {}
         self._scaled_centres: tuple[tuple[int, ...], np.ndarray, np.ndarray] | None = None
@@ -150,20 +159,21 @@ class KernelActor(nn.Module):
         """(n, d) the dictionary's centres."""
         return self._np("centres")[: self.n_centres]
 
-    def coefficients(self) -> np.ndarray:
-        """(n, m) α = L⁻ᵀ θ, the kernel part's coefficients on the centres.
+    def coefficients(self, name: str = "theta") -> np.ndarray:
+        """(n, m) α = L⁻ᵀ θ, the kernel part's coefficients on the centres (``name="log_std_theta"``: the
+        log-std expansion's β).
 
-        Computed once per change of θ, of the factor or of the dictionary (:meth:`_state_key`), so that
-        acting between two gradient steps recomputes nothing.
+        Computed once per change of the coordinates, of the factor or of the dictionary
+        (:meth:`_state_key`), so that acting between two gradient steps recomputes nothing.
         """
         n = self.n_centres
         if n == 0:
             return np.zeros((0, self.action_dim))
-        key = self._state_key("theta", "chol_inv", "n_centres_")
-        if self._coefficients is None or self._coefficients[0] != key:
-            alpha = self._np("chol_inv")[:n, :n].T @ self._np("theta")[:n]
-            self._coefficients = (key, alpha)
-        return self._coefficients[1]
+        key = self._state_key(name, "chol_inv", "n_centres_")
+        cached = self._coefficients.get(name)
+        if cached is None or cached[0] != key:
+            cached = self._coefficients[name] = (key, self._np("chol_inv")[:n, :n].T @ self._np(name)[:n])
+        return cached[1]
 
     def initialize(self, observations: np.ndarray) -> None:
         """Take the bandwidth and the linear part's standardisation from states (no-op once taken).
@@ -216,26 +226,52 @@ class KernelActor(nn.Module):
             values += self.linear_features(observations) @ self._np("linear_weights")
         return values
 
+    def log_std_at(self, observations: np.ndarray, gram: np.ndarray | None = None) -> np.ndarray:
+        """log σ(S), the (N, m) pre-squash log-stds: ``log_std`` everywhere, or with
+        ``state_dependent_std`` plus the kernel expansion Σ_i κ(c_i, s) β_i, clipped to
+        :data:`LOG_STD_BOUNDS`.
+
+        :param observations: (N, d) states
+        :param gram: κ(S, C), when already computed
+        """
+        base = self._np("log_std")
+        if not self.state_dependent_std or not self.initialized or self.n_centres == 0:
+            return np.broadcast_to(base, (observations.shape[0], self.action_dim))
+        gram = self.gram(observations) if gram is None else gram
+        return np.clip(base + gram @ self.coefficients("log_std_theta"), *LOG_STD_BOUNDS)
+
     def sample(
-        self, observations: np.ndarray, rng: np.random.Generator, mean: np.ndarray | None = None
+        self,
+        observations: np.ndarray,
+        rng: np.random.Generator,
+        mean: np.ndarray | None = None,
+        gram: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Squashed actions and their log-densities on a batch.
 
         :param observations: (N, d) states
         :param rng: the generator of the noise
         :param mean: μ(S), when already computed
+        :param gram: κ(S, C), when already computed
         :return: the (N, m) noise ε, the (N, m) actions a = tanh(μ + σ ε) and the (N,) log π(a|s)
         """
-        mean = self.mean(observations) if mean is None else mean
+        if gram is None and self.initialized and self.n_centres > 0:
+            gram = self.gram(observations)
+        mean = self.mean(observations, gram) if mean is None else mean
+        log_std = self.log_std_at(observations, gram)
         noise = rng.standard_normal(mean.shape)
-        actions = np.tanh(mean + np.exp(self._np("log_std")) * noise)
-        return noise, actions, self.log_prob(noise, actions)
+        actions = np.tanh(mean + np.exp(log_std) * noise)
+        return noise, actions, self.log_prob(noise, actions, log_std)
 
-    def log_prob(self, noise: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """log π(a|s) of a = tanh(μ + σ ε): the Gaussian's log-density at ε minus Σ log(1 − a² + ε₀)."""
-        gaussian = (
-            -0.5 * np.sum(noise**2, axis=1) - float(np.sum(self._np("log_std"))) - 0.5 * self.action_dim * LOG_2PI
-        )
+    def log_prob(self, noise: np.ndarray, actions: np.ndarray, log_std: np.ndarray) -> np.ndarray:
+        """log π(a|s) of a = tanh(μ + σ ε): the Gaussian's log-density at ε minus Σ log(1 − a² + ε₀).
+
+        :param noise: (N, m) the noise ε
+        :param actions: (N, m) the actions
+        :param log_std: (N, m) or (m,) log σ at the states
+        """
+        log_det = np.sum(np.broadcast_to(log_std, noise.shape), axis=1)
+        gaussian = -0.5 * np.sum(noise**2, axis=1) - log_det - 0.5 * self.action_dim * LOG_2PI
         return gaussian - np.sum(np.log(1.0 - actions**2 + SQUASH_EPS), axis=1)
 
     def deterministic_action(self, observations: np.ndarray) -> np.ndarray:
@@ -272,6 +308,8 @@ class KernelActor(nn.Module):
             # the bordered factor's inverse: its new row is [−(row L⁻¹) / pivot, 1 / pivot]
             inverse[n, :n], inverse[n, n] = -(row @ inverse[:n, :n]) / pivot, 1.0 / pivot
             centres[n], theta[n] = candidates[j], 0.0
+            if self.state_dependent_std:
+                self._np("log_std_theta")[n] = 0.0
             self._np("n_centres_")[0] = n + 1
             self._n_grown += 1
             added += 1
@@ -285,14 +323,16 @@ class KernelActor(nn.Module):
         action_gradient: np.ndarray,
         ent_coef: float,
         gram: np.ndarray | None = None,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Gradients of SAC's actor loss L = mean_t[α log π(a_t|s_t) − Q(s_t, a_t)], a_t = tanh(μ(s_t) + σ ε_t).
+    ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Gradients of SAC's actor loss L = mean_t[α log π(a_t|s_t) − Q(s_t, a_t)], a_t = tanh(μ(s_t) + σ(s_t) ε_t).
 
         With the noise ε fixed (the reparametrisation), the loss at s_t depends on μ(s_t) through
         g_t = α ∂/∂u[−Σ log(1 − tanh(u)² + ε₀)] − ∂Q/∂a ⊙ (1 − a_t²), so its functional gradient is
         (1/B) Σ_t K(s_t, ·) g_t: projected onto the dictionary's span, the θ-coordinates
-        L⁻¹ κ(C, S) G / B; the linear part's is f(S)ᵀ G / B; log σ's is
-        mean_t[−α + g_t ⊙ σ ε_t].
+        L⁻¹ κ(C, S) G / B; the linear part's is f(S)ᵀ G / B. It depends on log σ(s_t) through
+        h_t = −α + g_t ⊙ σ(s_t) ε_t: log_std's gradient is mean_t h_t and, with
+        ``state_dependent_std``, the log-std expansion's L⁻¹ κ(C, S) H / B (h_t is 0 where log σ(s_t)
+        is clipped).
 
         :param observations: (B, d) states
         :param noise: (B, m) the noise ε of the actions
@@ -300,23 +340,39 @@ class KernelActor(nn.Module):
         :param action_gradient: (B, m) ∂Q/∂a at the actions (of the critic the loss uses)
         :param ent_coef: the entropy coefficient α
         :param gram: κ(S, C), when already computed
-        :return: g (B, m), and the gradients in θ (M, m, zero beyond the dictionary), W and log σ
+        :return: g (B, m), and the gradients by parameter name: ``theta`` (M, m, zero beyond the
+            dictionary), ``linear_weights``, ``log_std`` and, with ``state_dependent_std``,
+            ``log_std_theta`` (M, m)
         """
         batch = observations.shape[0]
-        g = ent_coef * squash_log_det_gradient(actions) - action_gradient * (1.0 - actions**2)
-        grad_theta = np.zeros((self.max_centres, self.action_dim))
         n = self.n_centres
-        if n > 0:
-            projected = (self.gram(observations) if gram is None else gram).T @ g / batch
-            grad_theta[:n] = self._np("chol_inv")[:n, :n] @ projected
-        grad_linear = (
+        if gram is None and n > 0:
+            gram = self.gram(observations)
+        g = ent_coef * squash_log_det_gradient(actions) - action_gradient * (1.0 - actions**2)
+        log_std = self.log_std_at(observations, gram)
+        h = -ent_coef + g * np.exp(log_std) * noise
+        if self.state_dependent_std:
+            h = np.where((log_std > LOG_STD_BOUNDS[0]) & (log_std < LOG_STD_BOUNDS[1]), h, 0.0)
+        gradients = {"theta": self._projected(g, gram, batch)}
+        gradients["linear_weights"] = (
             self.linear_features(observations).T @ g / batch
             if self.linear
             else np.zeros((self.obs_dim + 1, self.action_dim))
         )
-        sigma = np.exp(self._np("log_std"))
-        grad_log_std = np.mean(-ent_coef + g * sigma * noise, axis=0)
-        return g, grad_theta, grad_linear, grad_log_std
+        gradients["log_std"] = np.mean(h, axis=0)
+        if self.state_dependent_std:
+            gradients["log_std_theta"] = self._projected(h, gram, batch)
+        return g, gradients
+
+    def _projected(self, per_state: np.ndarray, gram: np.ndarray | None, batch: int) -> np.ndarray:
+        """(M, m) the coordinates L⁻¹ κ(C, S) V / B of the functional gradient (1/B) Σ_t K(s_t, ·) v_t
+        projected onto the dictionary's span (zero beyond the dictionary)."""
+        out = np.zeros((self.max_centres, self.action_dim))
+        n = self.n_centres
+        if n > 0:
+            assert gram is not None
+            out[:n] = self._np("chol_inv")[:n, :n] @ (gram.T @ per_state / batch)
+        return out
 
 
 class RKHSSACPolicy(ExportablePolicy, BasePolicy):
@@ -330,6 +386,8 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
     :param bandwidth_scale: multiplies the actor's ``"std"`` bandwidth
     :param linear: add a linear part to the actor's mean
     :param sigma_init: the actor's initial pre-squash σ
+    :param state_dependent_std: make the actor's log σ(s) a kernel expansion on the dictionary (plus
+        the state-independent ``log_std``) instead of one value for every state
     :param actor_lr: the actor's Adam step size (None: the critics' learning rate)
     :param net_arch: the Q-networks' hidden layers
     :param activation_fn: the Q-networks' activation
@@ -348,6 +406,7 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
         bandwidth_scale: float = 1.0,
         linear: bool = True,
         sigma_init: float = 1.0,
+        state_dependent_std: bool = False,
         actor_lr: float | None = None,
         net_arch: list[int] | None = None,
         activation_fn: type[nn.Module] = nn.ReLU,
@@ -369,7 +428,7 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
         self.n_critics = n_critics
         self.actor_kwargs: dict[str, Any] = dict(
             max_centres=max_centres, kernel=kernel, bandwidth_scale=bandwidth_scale, linear=linear,
-            sigma_init=sigma_init,
+            sigma_init=sigma_init, state_dependent_std=state_dependent_std,
         )  # fmt: skip
         self.actor_lr = None if actor_lr is None else check_positive("actor_lr", actor_lr)
         self.rng = np.random.default_rng()

@@ -12,6 +12,7 @@ from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.utils import polyak_update
+from threadpoolctl import threadpool_limits
 from torch.nn import functional as F
 
 from sb3_rkhs.common.persistence import ClearLoadErrors
@@ -43,7 +44,9 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     Choices (documented): the kernel's bandwidth (0.5·√d times each state dimension's standard
     deviation) and the linear part's standardisation are taken once, from the replay buffer when
     training starts (after ``learning_starts`` steps), so the dictionary's Gram matrix never
-    changes and its Cholesky factor is only extended; the log-std is state-independent.
+    changes and its Cholesky factor is only extended; the log-std is state-independent unless
+    ``policy_kwargs=dict(state_dependent_std=True)`` makes it a second kernel expansion on the same
+    dictionary (on rkhs/PendulumSwingup-v0 at 10k steps the state-independent one learnt as well).
 
     :param policy: ``"RKHSSACPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
@@ -65,8 +68,11 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     :param target_update_interval: gradient steps between two target updates; default 1
     :param target_entropy: the entropy target of ``ent_coef="auto"`` (``"auto"``: −dim(A)); default ``"auto"``
     :param policy_kwargs: keyword arguments of :class:`~sb3_rkhs.rkhs_sac.policies.RKHSSACPolicy`:
-        the actor's ``kernel``, ``bandwidth_scale``, ``linear``, ``sigma_init`` and the critics'
-        ``net_arch``, ``activation_fn``, ``n_critics``
+        the actor's ``kernel``, ``bandwidth_scale``, ``linear``, ``sigma_init``, ``state_dependent_std``
+        and the critics' ``net_arch``, ``activation_fn``, ``n_critics``
+    :param n_threads: BLAS threads of the actor's numpy during ``learn`` (None: the library default). The
+        default, 1, is deliberate: the actor's matrices are small, and several BLAS threads competing
+        with the critics' torch threads or other processes on few cores are slower than one; default 1
     :param stats_window_size: window of episodes for ``rollout/ep_rew_mean``; default 100
     :param tensorboard_log: TensorBoard log folder
     :param verbose: 0 none, 1 training information, 2 debug; default 0
@@ -101,6 +107,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         target_update_interval: int = 1,
         target_entropy: str | float = "auto",
         policy_kwargs: dict[str, Any] | None = None,
+        n_threads: int | None = 1,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
         verbose: int = 0,
@@ -136,6 +143,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             sde_support=False,
         )
         self.actor_lr = actor_lr
+        self.n_threads = n_threads
         self.max_centres = max_centres
         self.centre_interval = centre_interval
         self.ent_coef = ent_coef
@@ -156,6 +164,8 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         check_int("buffer_size", self.buffer_size, 1)
         check_int("learning_starts", self.learning_starts, 0)
         check_int("target_update_interval", self.target_update_interval, 1)
+        if getattr(self, "n_threads", None) is not None:
+            check_int("n_threads", self.n_threads, 1)
         check_real("tau", self.tau, 0.0, 1.0)
         check_real("gamma", self.gamma, 0.0, 1.0, low_open=True)
         if not (isinstance(self.ent_coef, str) and self.ent_coef.startswith("auto")):
@@ -210,7 +220,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             if self._n_updates % self.centre_interval == 0:  # the dictionary grows before the step's kernel block
                 actor.grow(obs, 1)
             gram = actor.gram(obs) if actor.n_centres else None
-            noise, actions, log_prob = actor.sample(obs, self._rng, actor.mean(obs, gram))
+            noise, actions, log_prob = actor.sample(obs, self._rng, actor.mean(obs, gram), gram)
             # the entropy coefficient, as SAC tunes it
             ent_coef_loss = None
             if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
@@ -257,7 +267,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         self.logger.record("train/actor_loss", np.mean(actor_losses))
         self.logger.record("train/critic_loss", np.mean(critic_losses))
         self.logger.record("train/n_centres", actor.n_centres)
-        self.logger.record("train/sigma_presquash", float(np.mean(np.exp(actor.log_std.detach().numpy()))))
+        self.logger.record("train/sigma_presquash", float(np.mean(np.exp(actor.log_std_at(obs, gram)))))
         if ent_coef_losses:
             self.logger.record("train/ent_coef_loss", np.mean(ent_coef_losses))
 
@@ -272,12 +282,9 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     ) -> None:
         """One Adam step of the actor's coordinates along the projected functional gradient."""
         actor = self.actor
-        _, grad_theta, grad_linear, grad_log_std = actor.loss_gradients(
-            obs, noise, actions, action_gradient, alpha, gram
-        )
-        actor.theta.grad = th.from_numpy(grad_theta)
-        actor.linear_weights.grad = th.from_numpy(grad_linear)
-        actor.log_std.grad = th.from_numpy(grad_log_std)
+        _, gradients = actor.loss_gradients(obs, noise, actions, action_gradient, alpha, gram)
+        for name, gradient in gradients.items():
+            getattr(actor, name).grad = th.from_numpy(gradient)
         actor.optimizer.step()
         with th.no_grad():
             actor.log_std.clamp_(*LOG_STD_BOUNDS)
@@ -291,11 +298,13 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         reset_num_timesteps: bool = True,
         progress_bar: bool = False,
     ) -> SelfRKHSSAC:
-        """Train for ``total_timesteps`` env steps (see SB3's ``OffPolicyAlgorithm.learn``)."""
-        return super().learn(
-            total_timesteps=total_timesteps, callback=callback, log_interval=log_interval, tb_log_name=tb_log_name,
-            reset_num_timesteps=reset_num_timesteps, progress_bar=progress_bar,
-        )  # fmt: skip
+        """Train for ``total_timesteps`` env steps (see SB3's ``OffPolicyAlgorithm.learn``), with the
+        actor's BLAS limited to ``n_threads``."""
+        with threadpool_limits(limits=getattr(self, "n_threads", None)):
+            return super().learn(
+                total_timesteps=total_timesteps, callback=callback, log_interval=log_interval, tb_log_name=tb_log_name,
+                reset_num_timesteps=reset_num_timesteps, progress_bar=progress_bar,
+            )  # fmt: skip
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "actor", "critic", "critic_target"]
