@@ -199,10 +199,11 @@ def test_report_numbers_equal_hand_computed_values_and_pngs_are_written(tmp_path
     }
     # rkhs_ac: mean 16.5; s.e. = sqrt(251/3)/2 = 4.5735; IQM = (12+14)/2; 16.5/16.9 = 97.63%;
     # discounted finals are halves; wall seconds mean of 1, 2, 3, 4
-    seeds, final, iqm_ci, percent, steps90, discounted, seconds, used = row["rkhs_ac"]
-    assert (seeds, final, percent, steps90, discounted, seconds, used) == (
+    seeds, final, iqm_ci, worst, percent, steps90, discounted, seconds, used = row["rkhs_ac"]
+    assert (seeds, final, worst, percent, steps90, discounted, seconds, used) == (
         "4",
         "16.50 ± 4.57",
+        "10.00 (seed 0)",
         "97.6%",
         "not reached (1/4 reached)",
         "8.25 ± 2.29",
@@ -211,8 +212,8 @@ def test_report_numbers_equal_hand_computed_values_and_pngs_are_written(tmp_path
     )
     assert iqm_ci.startswith("13.00 [")
     # para: mean 16.5, s.e. = 0.57735/2 = 0.29, IQM = (16+17)/2, steps to 90%: median of 100, 100, 200, 200
-    seeds, final, iqm_ci, percent, steps90, *_ = row["para"]
-    assert (seeds, final, percent, steps90) == ("4", "16.50 ± 0.29", "97.6%", "150")
+    seeds, final, iqm_ci, worst, percent, steps90, *_ = row["para"]
+    assert (seeds, final, worst, percent, steps90) == ("4", "16.50 ± 0.29", "16.00 (seed 0)", "97.6%", "150")
     assert iqm_ci.startswith("16.50 [")
     low, high = (float(x) for x in iqm_ci[len("16.50 [") : -1].split(", "))
     assert (low, high) == pytest.approx(bootstrap_ci([16.0, 16.0, 17.0, 17.0]), abs=0.005)

@@ -339,7 +339,9 @@ def test_learn_limits_the_actors_blas_to_n_threads():
         return {pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"}
 
     class Record(BaseCallback):
-        seen: set[int] = set()
+        def __init__(self) -> None:
+            super().__init__()
+            self.seen: set[int] = set()
 
         def _on_step(self) -> bool:
             self.seen |= blas_threads()

@@ -106,6 +106,7 @@ class Summary:
     :param final_discounted: mean and standard error of the final discounted return
     :param iqm: interquartile mean of the final undiscounted return
     :param ci: its 95% percentile-bootstrap interval
+    :param worst: the lowest final undiscounted return and its seed
     :param percent: ``final`` mean as % of the optimum (None: no optimum known)
     :param steps_to_target: env steps to :data:`TARGET` of the optimum, as text
     :param seconds: mean training wall seconds
@@ -118,6 +119,7 @@ class Summary:
     final_discounted: tuple[float, float]
     iqm: float
     ci: tuple[float, float]
+    worst: tuple[float, int]
     percent: float | None
     steps_to_target: str
     seconds: float
@@ -160,6 +162,7 @@ def summarise(algo: str, runs: list[Run], optimum: float | None) -> Summary:
         final_discounted=mean_se([run.curve.discounted[-1] for run in runs]),
         iqm=float(iqm(finals)),
         ci=bootstrap_ci(finals),
+        worst=(float(finals.min()), runs[int(np.argmin(finals))].seed),
         percent=None if optimum is None else 100.0 * final[0] / optimum,
         steps_to_target=steps_to_target_text([run.curve for run in runs], optimum),
         seconds=float(np.mean([run.curve.seconds[-1] for run in runs])),
@@ -183,15 +186,16 @@ def markdown_table(rows: list[Summary]) -> str:
     :param rows: one summary per controller
     """
     lines = [
-        "| controller | seeds | final return (mean ± s.e.) | IQM [95% CI] | % of optimum "
+        "| controller | seeds | final return (mean ± s.e.) | IQM [95% CI] | worst seed | % of optimum "
         f"| env steps to {TARGET:.0%} of optimum | final discounted return (mean ± s.e.) | wall seconds | env "
         "steps used |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         percent = "—" if r.percent is None else f"{r.percent:.1f}%"
+        worst = f"{r.worst[0]:.2f} (seed {r.worst[1]})"
         lines.append(
-            f"| {r.algo} | {r.n} | {_pm(r.final)} | {_iqm_text(r.iqm, r.ci, r.n)} | {percent} "
+            f"| {r.algo} | {r.n} | {_pm(r.final)} | {_iqm_text(r.iqm, r.ci, r.n)} | {worst} | {percent} "
             f"| {r.steps_to_target} | {_pm(r.final_discounted)} | {r.seconds:.1f} | {r.steps_used:,} |"
         )
     return "\n".join(lines)
@@ -429,7 +433,8 @@ def write_report(results: Path) -> str:
         "Returns are of the deterministic policy, averaged over the evaluation episodes of each point; the final "
         "return is the last point (the end of training), one value per seed. Every training env step counts "
         "(line-search episodes included); evaluation episodes do not. IQM: interquartile mean over seeds, with a 95% "
-        f"percentile-bootstrap CI ({N_RESAMPLES} resamples, fixed seed). % of optimum: mean final return over the "
+        f"percentile-bootstrap CI ({N_RESAMPLES} resamples, fixed seed). Worst seed: the lowest final return and its "
+        f"seed. % of optimum: mean final return over the "
         f"DP optimum. Env steps to {TARGET:.0%}: first evaluation at or above {TARGET:.0%} of the optimum, median over "
         "seeds. Wall seconds: training only (evaluation excluded), mean over seeds.",
     ]
