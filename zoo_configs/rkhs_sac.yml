@@ -3,18 +3,33 @@
 #
 # Keys other than n_timesteps, n_envs, env_kwargs, normalize, env_wrapper and callback go to the
 # RKHSSAC constructor (see its docstring and docs/rkhs_sac.md); policy_kwargs holds the actor's
-# kernel, bandwidth_scale, linear and sigma_init and the critics' net_arch. These entries run the
-# constructor's defaults at the budgets of the targets in docs/rkhs_sac.md; -optimize samples
-# gamma, the critics' and the actor's steps, the dictionary's budget and growth, the minibatch, the
-# warm-up, the bandwidth scale and sigma_init (sb3_rkhs/hyperparams.py).
+# kernel, bandwidth_scale, linear, sigma_init and state_dependent_std and the critics' net_arch.
+# These entries run the constructor's defaults at the budgets of the targets in docs/rkhs_sac.md,
+# except rkhs/PendulumSwingup-v0's (tuned; its comment says how); -optimize samples gamma, the
+# critics' and the actor's steps, the dictionary's budget and growth, the minibatch, the warm-up,
+# the bandwidth scale, sigma_init and state_dependent_std (sb3_rkhs/hyperparams.py).
 
 Pendulum-v1:
   n_timesteps: 10000
   policy: 'RKHSSACPolicy'
 
+# Tuned: the best of 11 trials of `-optimize` (TPE, median pruner, 10k steps, seed 0), rounded.
+# Seeds 0-2 at 10k (10 deterministic episodes): 360.9, 360.5, 359.2, 97-98% of the DP optimum
+# (368.8); the defaults score 186.6, 168.1, 170.9. The defaults' policy swings up within about 50
+# steps but does not hold the top. The two best trials share a shorter horizon and a faster
+# critic step (the other, stopped with the search, was at 359.8 after 8k steps with gamma 0.942,
+# learning_rate 2.8e-3 and the default bandwidth).
 rkhs/PendulumSwingup-v0:
   n_timesteps: 10000
   policy: 'RKHSSACPolicy'
+  gamma: 0.925
+  learning_rate: 0.0013
+  actor_lr: 0.002
+  max_centres: 250
+  centre_interval: 20
+  batch_size: 256
+  learning_starts: 1000
+  policy_kwargs: "dict(bandwidth_scale=0.47, sigma_init=0.39)"
 
 InvertedPendulum-v5:
   n_timesteps: 20000
