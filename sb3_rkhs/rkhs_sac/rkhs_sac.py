@@ -46,7 +46,8 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     training starts (after ``learning_starts`` steps), so the dictionary's Gram matrix never
     changes and its Cholesky factor is only extended; the log-std is state-independent unless
     ``policy_kwargs=dict(state_dependent_std=True)`` makes it a second kernel expansion on the same
-    dictionary (on rkhs/PendulumSwingup-v0 at 10k steps the state-independent one learnt as well).
+    dictionary (on rkhs/PendulumSwingup-v0 at 10k steps, seed 0, the state-independent one learnt
+    more: 175.8 against 156.9).
 
     :param policy: ``"RKHSSACPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
