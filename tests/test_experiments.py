@@ -326,6 +326,13 @@ def test_config_sources_and_equal_budgets(tmp_path):
     assert [j.name for j in per_seed] == ["toy/rkhs_ac-defaults/seed_0", "toy/rkhs_ac-defaults/seed_1"]
     assert [j.eval_seed for j in per_seed] == [EVAL_SEED, EVAL_SEED + 1]
     assert [j.eval_seed for j in jobs[:2]] == [EVAL_SEED, EVAL_SEED]
+    # --first-seed: seeds K..K+N-1, named and evaluated as in a sweep that had started at 0
+    later = env_grid([TOY], [("rkhs_ac", "defaults")], 2, config_dir, eval_seeding="per_seed", first_seed=1)
+    assert [j.name for j in later] == ["toy/rkhs_ac-defaults/seed_1", "toy/rkhs_ac-defaults/seed_2"]
+    assert later[0] == per_seed[1] and [j.eval_seed for j in later] == [EVAL_SEED + 1, EVAL_SEED + 2]
+    assert [j.seed for j in budget_grid([2], [("rkhs_ac", "zoo")], 3, config_dir, first_seed=4)] == [4, 5, 6]
+    with pytest.raises(ValueError, match="--first-seed must be a non-negative integer, got -1"):
+        env_grid([TOY], [("rkhs_ac", "defaults")], 2, config_dir, first_seed=-1)
 
 
 def test_bad_names_list_the_valid_ones(capsys):

@@ -5,16 +5,18 @@
     python -m sb3_rkhs.experiments paper --envs pendulum --seeds 5 --engine ray --address auto
     python -m sb3_rkhs.experiments budget --budgets 2,5,10,20 --seeds 10
     python -m sb3_rkhs.experiments suite --envs Pendulum-v1,Swimmer-v5 --algos rkhs_ac:defaults,ppo:defaults --seeds 3
+    python -m sb3_rkhs.experiments suite --envs Pendulum-v1 --algos rkhs_ac:defaults --seeds 7 --first-seed 3
     python -m sb3_rkhs.experiments report --results results
 
-``paper`` runs algorithms × envs × seeds 0..N-1 with the paper's settings (Figures 1-4), ``budget``
-the controllers on Toy with each centre budget (Figure 5), ``suite`` any registered Gymnasium ids
-with the tuned zoo entries, and ``report`` writes ``<results>/report.md`` and the PNGs under
-``<results>/figures/`` from whatever has finished. An algorithm is given as ``algo`` or
-``algo:set``, with ``set`` one of ``zoo`` (the tuned ``zoo_configs`` entries), ``paper`` (the
-paper's Algorithm 1 settings) or ``defaults`` (the constructor's defaults); each command has its
-own default set. Rerunning a sweep skips its finished runs and retries the failed ones. Each run's
-config and its origin are printed before the runs start.
+``paper`` runs algorithms × envs × seeds 0..N-1 (K..K+N-1 with ``--first-seed K``) with the paper's
+settings (Figures 1-4), ``budget`` the controllers on Toy with each centre budget (Figure 5),
+``suite`` any registered Gymnasium ids with the tuned zoo entries, and ``report`` writes
+``<results>/report.md`` and the PNGs under ``<results>/figures/`` from whatever has finished. An
+algorithm is given as ``algo`` or ``algo:set``, with ``set`` one of ``zoo`` (the tuned
+``zoo_configs`` entries), ``paper`` (the paper's Algorithm 1 settings) or ``defaults`` (the
+constructor's defaults); each command has its own default set. Rerunning a sweep skips its finished
+runs and retries the failed ones. Each run's config and its origin are printed before the runs
+start.
 """
 
 import argparse
@@ -73,7 +75,16 @@ def _add_sweep_options(
     parser: argparse.ArgumentParser, default_algos: tuple[str, ...], default_set: str, seeds: int = 10
 ) -> None:
     parser.add_argument(
-        "--seeds", type=int, default=seeds, help=f"number of seeds: runs use seeds 0..N-1 (default {seeds})"
+        "--seeds",
+        type=int,
+        default=seeds,
+        help=f"number of seeds: runs use seeds K..K+N-1, K from --first-seed (default {seeds})",
+    )
+    parser.add_argument(
+        "--first-seed",
+        type=int,
+        default=0,
+        help="the first seed K (default 0); a later K adds seeds to a results folder without rerunning the first",
     )
     parser.add_argument(
         "--algos",
@@ -216,6 +227,7 @@ def main(argv: list[str] | None = None) -> int:
             eval_every=args.eval_every,
             eval_episodes=args.eval_episodes,
             eval_seeding=args.eval_seeding,
+            first_seed=args.first_seed,
         )
         if args.command == "budget":
             jobs = budget_grid(args.budgets, algos, args.seeds, config_dir, resolve_env(args.env), **common)
@@ -225,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         parser.error(str(exc))
     labels = dict.fromkeys(job.label for job in jobs)
-    print(f"{len(jobs)} runs: {', '.join(labels)} × seeds 0..{args.seeds - 1}")
+    print(f"{len(jobs)} runs: {', '.join(labels)} × seeds {args.first_seed}..{args.first_seed + args.seeds - 1}")
     _describe(jobs)
     try:
         summary = run_sweep(jobs, args.results, args.engine, args.workers, args.address)

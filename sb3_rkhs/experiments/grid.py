@@ -131,9 +131,13 @@ def eval_interval(timesteps: int, eval_every: int | None) -> int:
     return max(1, timesteps // DEFAULT_EVAL_POINTS)
 
 
-def _check_counts(seeds: int, eval_episodes: int, timesteps: int | None, eval_seeding: str) -> None:
+def _check_counts(
+    seeds: int, eval_episodes: int, timesteps: int | None, eval_seeding: str, first_seed: int = 0
+) -> None:
     if seeds < 1:
         raise ValueError(f"--seeds must be at least 1, got {seeds}")
+    if first_seed < 0:
+        raise ValueError(f"--first-seed must be a non-negative integer, got {first_seed}")
     if eval_episodes < 1:
         raise ValueError(f"--eval-episodes must be at least 1, got {eval_episodes}")
     if timesteps is not None and timesteps < 1:
@@ -151,8 +155,10 @@ def env_grid(
     eval_every: int | None = None,
     eval_episodes: int = 10,
     eval_seeding: str = "shared",
+    first_seed: int = 0,
 ) -> list[Job]:
-    """Every (algorithm, config set) on every env with seeds ``0 .. seeds-1``, all at the env's budget.
+    """Every (algorithm, config set) on every env with seeds ``first_seed .. first_seed+seeds-1``, all at the
+    env's budget.
 
     :param env_ids: Gymnasium ids
     :param algos: (algorithm key, config set) pairs (see :func:`~sb3_rkhs.experiments.configs.resolve_algos`)
@@ -162,8 +168,9 @@ def env_grid(
     :param eval_every: env steps between evaluations (None: 1/50 of the budget)
     :param eval_episodes: evaluation episodes per point
     :param eval_seeding: the evaluation-seed convention, one of :data:`EVAL_SEEDINGS`
+    :param first_seed: the first seed (later seeds extend a sweep without rerunning its first ones)
     """
-    _check_counts(seeds, eval_episodes, timesteps, eval_seeding)
+    _check_counts(seeds, eval_episodes, timesteps, eval_seeding, first_seed)
     jobs = []
     for env_id in env_ids:
         for algo, config_set in algos:
@@ -182,7 +189,7 @@ def env_grid(
                     config_set,
                     eval_seeding,
                 )
-                for seed in range(seeds)
+                for seed in range(first_seed, first_seed + seeds)
             ]
     return jobs
 
@@ -197,6 +204,7 @@ def budget_grid(
     eval_every: int | None = None,
     eval_episodes: int = 10,
     eval_seeding: str = "shared",
+    first_seed: int = 0,
 ) -> list[Job]:
     """The centre-budget sweep (paper Figure 5): each controller with each budget and seed.
 
@@ -210,8 +218,9 @@ def budget_grid(
     :param eval_every: env steps between evaluations (None: 1/50 of the budget)
     :param eval_episodes: evaluation episodes per point
     :param eval_seeding: the evaluation-seed convention, one of :data:`EVAL_SEEDINGS`
+    :param first_seed: the first seed
     """
-    _check_counts(seeds, eval_episodes, timesteps, eval_seeding)
+    _check_counts(seeds, eval_episodes, timesteps, eval_seeding, first_seed)
     bad = [algo for algo, _ in algos if algo not in CENTRE_PARAMETER]
     if bad:
         raise ValueError(f"{bad} have no centre budget; the budget sweep runs {sorted(CENTRE_PARAMETER)}")
@@ -228,6 +237,6 @@ def budget_grid(
                 Job(
                     algo, env_id, seed, hyperparams, source, every, eval_episodes, int(budget), config_set, eval_seeding
                 )
-                for seed in range(seeds)
+                for seed in range(first_seed, first_seed + seeds)
             ]
     return jobs
