@@ -20,6 +20,7 @@ from gymnasium import spaces
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 
 from sb3_rkhs.common.bandwidth import ExpansionPolicyMixin, StateBandwidthMixin, std_bandwidth
+from sb3_rkhs.common.critic import standardised_features
 from sb3_rkhs.common.linalg import solve_psd
 from sb3_rkhs.common.policies import BaseGaussianPolicy
 from sb3_rkhs.common.validation import check_positive
@@ -169,10 +170,7 @@ class RKHSPolicy(ExpansionPolicyMixin, StateBandwidthMixin, BaseGaussianPolicy):
 
     def linear_features(self, observations: np.ndarray) -> np.ndarray:
         """f(S) = [clip((S − μ) / sd, ±clip); 1], the (N, d + 1) features of the linear part."""
-        z = np.clip(
-            (observations - self.feature_mean) / self.feature_std, -self.clip_observations, self.clip_observations
-        )
-        return np.hstack([z, np.ones((observations.shape[0], 1))])
+        return standardised_features(observations, self.feature_mean, self.feature_std, self.clip_observations)
 
     @property
     def n_centres(self) -> int:
