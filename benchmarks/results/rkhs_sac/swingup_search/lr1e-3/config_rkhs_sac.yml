@@ -1,0 +1,4 @@
+rkhs/PendulumSwingup-v0:
+  n_timesteps: 10000
+  policy: 'RKHSSACPolicy'
+  learning_rate: 0.001
