@@ -176,6 +176,7 @@ def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         "centre_interval": int(sampled["centre_interval"]),
         "batch_size": int(sampled["batch_size"]),
         "learning_starts": int(sampled["learning_starts"]),
+        "refresh_interval": int(sampled["refresh_interval"]),
     }
 
 
@@ -183,8 +184,8 @@ def sample_rkhs_sac_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
     """Sample RKHSSAC's hyperparameters: γ, the critics' and the actor's steps, the dictionary's budget
-    and growth, the minibatch, the random warm-up, the bandwidth scale, the initial σ and whether σ
-    depends on the state.
+    and growth, the minibatch, the random warm-up, the bandwidth scale, the initial σ, whether σ
+    depends on the state and how often the actor is refreshed (0: never).
 
     :param trial: the Optuna trial
     :param n_actions: action dimension (unused; part of rl_zoo3's sampler signature)
@@ -203,6 +204,7 @@ def sample_rkhs_sac_params(
         "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
         "sigma_init": trial.suggest_float("sigma_init", 0.1, 2.0, log=True),
         "state_dependent_std": trial.suggest_categorical("state_dependent_std", [False, True]),
+        "refresh_interval": trial.suggest_categorical("refresh_interval", [0, 5000, 20000]),
     }
     trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
     return convert_rkhs_sac_params(sampled)

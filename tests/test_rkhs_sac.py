@@ -155,6 +155,72 @@ def test_the_dictionary_is_an_incremental_cholesky_of_its_gram_and_keeps_its_bud
     np.testing.assert_array_equal(fresh.centres_array()[1], candidates[1])
 
 
+@pytest.mark.parametrize("state_dependent_std", [False, True])
+def test_refresh_retakes_the_statistics_and_dictionary_and_refits_the_policy(state_dependent_std):
+    """On the states the actor was built on, a refresh rebuilds the same basis and refits the same
+    function (to the ridge's precision); on shifted states it takes their statistics, a full
+    dictionary of them, and the least-squares fit of the old mean (against numpy's lstsq)."""
+    rng = np.random.default_rng(5)
+    actor = KernelActor(obs_dim=3, action_dim=2, max_centres=12, state_dependent_std=state_dependent_std)
+    states = rng.normal(size=(300, 3))
+    actor.initialize(states)
+    actor.grow(states, 12)
+    with th.no_grad():
+        actor.theta[:] = th.from_numpy(rng.normal(size=(12, 2)))
+        actor.linear_weights[:] = th.from_numpy(rng.normal(size=(4, 2)))
+        if state_dependent_std:
+            actor.log_std_theta[:] = th.from_numpy(0.3 * rng.normal(size=(12, 2)))
+    mean, log_std = actor.mean(states), actor.log_std_at(states).copy()
+    change = actor.refresh(states)
+    assert change < 1e-3 * mean.std()
+    np.testing.assert_allclose(change, np.sqrt(np.mean((actor.mean(states) - mean) ** 2)), rtol=1e-12)
+    np.testing.assert_allclose(actor.mean(states), mean, atol=5e-3 * mean.std())
+    if state_dependent_std:
+        np.testing.assert_allclose(actor.log_std_at(states), log_std, atol=5e-3)
+    # shifted and rescaled states: their statistics, a full dictionary of them, the lstsq fit
+    shifted = 2.0 * rng.normal(size=(400, 3)) + np.array([3.0, -1.0, 0.5])
+    target = actor.mean(shifted)
+    actor.refresh(shifted)
+    np.testing.assert_allclose(actor.feature_mean.numpy(), shifted.mean(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(actor.feature_std.numpy(), shifted.std(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(actor.bandwidth.numpy(), 0.5 * np.sqrt(3) * shifted.std(axis=0), rtol=1e-12)
+    assert actor.n_centres == 12
+    assert all(np.any(np.all(shifted == c, axis=1)) for c in actor.centres_array())
+    gram = actor.kernel(shifted, actor.centres_array())
+    design = np.hstack([gram, actor.linear_features(shifted)])  # in α (not θ) coordinates
+    expected = design @ np.linalg.lstsq(design, target, rcond=None)[0]
+    fitted = actor.mean(shifted)
+    assert np.sqrt(np.mean((fitted - expected) ** 2)) < 0.02 * target.std()
+    assert np.sqrt(np.mean((fitted - target) ** 2)) < 0.5 * target.std()  # the fit explains most of it
+    with pytest.raises(ValueError, match=r"\(N, 3\) states"):
+        actor.refresh(shifted[:, :2])
+
+
+def test_refresh_interval_refreshes_the_actor_and_restarts_its_adam_moments(tmp_path, monkeypatch):
+    calls = []
+    original = KernelActor.refresh
+
+    def counting(self, states):
+        calls.append(states.shape)
+        return original(self, states)
+
+    monkeypatch.setattr(KernelActor, "refresh", counting)
+    model = RKHSSAC(
+        "RKHSSACPolicy", PENDULUM, seed=0, learning_starts=50, max_centres=8, centre_interval=2, refresh_interval=40,
+    )  # fmt: skip
+    model.set_logger(__import__("stable_baselines3").common.logger.configure(str(tmp_path), ["csv"]))
+    model.learn(250, log_interval=1)  # 200 gradient steps; the log is written after the first episode (200 steps)
+    assert calls == [(4 * 8, 3)] * 4  # after 40, 80, 120 and 160 gradient steps; 4 states per centre
+    assert model.actor.n_centres == 8
+    steps = {int(state["step"]) for state in model.actor.optimizer.state.values()}
+    assert steps == {200 - 160}  # Adam started again at the last refresh
+    assert "train/refresh_rmse" in (tmp_path / "progress.csv").read_text().splitlines()[0].split(",")
+    model.save(tmp_path / "m.zip")
+    assert RKHSSAC.load(tmp_path / "m.zip").refresh_interval == 40
+    with pytest.raises(ValueError, match="refresh_interval must be an integer >= 0"):
+        RKHSSAC("RKHSSACPolicy", PENDULUM, refresh_interval=-1)
+
+
 def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_path):
     model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=100, max_centres=5, centre_interval=2)
     model.set_logger(__import__("stable_baselines3").common.logger.configure(str(tmp_path), ["csv"]))

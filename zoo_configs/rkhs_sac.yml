@@ -7,7 +7,7 @@
 # These entries run the constructor's defaults at the budgets of the targets in docs/rkhs_sac.md,
 # except rkhs/PendulumSwingup-v0's (tuned; its comment says how); -optimize samples gamma, the
 # critics' and the actor's steps, the dictionary's budget and growth, the minibatch, the warm-up,
-# the bandwidth scale, sigma_init and state_dependent_std (sb3_rkhs/hyperparams.py).
+# the bandwidth scale, sigma_init, state_dependent_std and refresh_interval (sb3_rkhs/hyperparams.py).
 
 Pendulum-v1:
   n_timesteps: 10000

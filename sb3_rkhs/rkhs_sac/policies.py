@@ -30,6 +30,7 @@ from torch import nn
 
 from sb3_rkhs.common.bandwidth import std_bandwidth
 from sb3_rkhs.common.critic import standardised_features
+from sb3_rkhs.common.linalg import solve_psd
 from sb3_rkhs.common.policies import LOG_2PI, check_box_spaces, check_observation
 from sb3_rkhs.common.validation import check_int, check_positive
 from sb3_rkhs.export import ExportablePolicy, PolicyForm
@@ -44,12 +45,22 @@ LOG_STD_BOUNDS = (-5.0, 2.0)
 DICTIONARY_JITTER = 1e-6
 #: the linear part's standardised states are clipped to ± this many standard deviations
 CLIP_OBSERVATIONS = 5.0
+#: the ridge of :meth:`KernelActor.refresh`'s fit, times the number of states: a penalty on the RKHS
+#: norm of the refitted kernel part (and on the linear weights), small against κ's values (≤ 1)
+REFRESH_RIDGE = 1e-6
 
 
 def squash_log_det_gradient(a: np.ndarray) -> np.ndarray:
     """∂/∂u of −Σ log(1 − tanh(u)² + ε) at a = tanh(u): 2a(1 − a²) / (1 − a² + ε), elementwise."""
     one_minus = 1.0 - a * a
     return 2.0 * a * one_minus / (one_minus + SQUASH_EPS)
+
+
+def ridge_fit(design: np.ndarray, targets: np.ndarray, ridge: float) -> np.ndarray:
+    """(p, m) argmin_w ‖design w − targets‖² + ridge ‖w‖², for a (N, p) design and (N, m) targets."""
+    normal = design.T @ design
+    normal[np.diag_indices_from(normal)] += ridge
+    return solve_psd(normal, design.T @ targets)
 
 
 class KernelActor(nn.Module):
@@ -292,14 +303,19 @@ class KernelActor(nn.Module):
         kernel = self.kernel
         chol, inverse = self._np("chol"), self._np("chol_inv")
         centres, theta = self._np("centres"), self._np("theta")
+        start = self.n_centres
+        n_new = max(0, min(n_new, self.max_centres - start))
+        if n_new == 0:
+            return 0
+        # κ(candidates, C), one column more per added centre, and each candidate's largest value
+        cross = np.empty((candidates.shape[0], start + n_new))
+        cross[:, :start] = kernel(candidates, centres[:start]) if start else 0.0
+        nearest = cross[:, :start].max(axis=1) if start else None
         for _ in range(n_new):
             n = self.n_centres
-            if n >= self.max_centres:
-                break
-            cross = kernel(candidates, centres[:n]) if n else np.zeros((candidates.shape[0], 0))
-            j = int(np.argmin(cross.max(axis=1))) if n else 0
+            j = int(np.argmin(nearest)) if nearest is not None else 0
             diag = float(kernel(candidates[j : j + 1])[0, 0]) * (1.0 + DICTIONARY_JITTER)
-            row = inverse[:n, :n] @ cross[j] if n else np.zeros(0)  # L⁻¹ κ(C, c)
+            row = inverse[:n, :n] @ cross[j, :n] if n else np.zeros(0)  # L⁻¹ κ(C, c)
             residual = diag - float(row @ row)
             if residual <= DICTIONARY_JITTER * diag:  # dependent on the dictionary: nothing new to add
                 break
@@ -313,7 +329,55 @@ class KernelActor(nn.Module):
             self._np("n_centres_")[0] = n + 1
             self._n_grown += 1
             added += 1
+            if added < n_new:  # the new centre's column, for the next pick
+                cross[:, n] = kernel(candidates, centres[n : n + 1])[:, 0]
+                nearest = cross[:, n] if nearest is None else np.maximum(nearest, cross[:, n])
         return added
+
+    def refresh(self, states: np.ndarray) -> float:
+        """Re-take the statistics and the dictionary on ``states``, and refit the policy to what it was there.
+
+        The bandwidth and the linear part's standardisation are taken again on the states, the
+        dictionary is emptied and regrown from them (the most novel first, up to ``max_centres``, as
+        :meth:`grow` adds), and the new coordinates are the ridge least-squares fit of the old mean
+        μ(S) (and, with ``state_dependent_std``, of the old log-std expansion) on the states:
+        min ‖Φ w − μ_old(S)‖² + λN‖w‖², Φ = [κ(S, C′) L′⁻ᵀ, f′(S)], λ = :data:`REFRESH_RIDGE`, where
+        ‖θ‖ is the RKHS norm of the kernel part. ``log_std`` is kept. The statistics taken when
+        training starts come from random-action states; a refresh lets the kernel's scale and centres
+        follow the states the policy visits later. The optimizer's moments, which are in the old
+        basis, are the caller's to reset.
+
+        :param states: (N, d) states, N ≥ 2 (replay states)
+        :return: the root-mean-square change of μ on the states (pre-squash units)
+        """
+        if not self.initialized:
+            raise RuntimeError("refresh() needs the statistics taken first; train first")
+        states = np.asarray(states, dtype=np.float64)
+        if states.ndim != 2 or states.shape[1] != self.obs_dim or states.shape[0] < 2:
+            raise ValueError(f"refresh() takes (N, {self.obs_dim}) states with N >= 2, got shape {states.shape}")
+        old_gram = self.gram(states) if self.n_centres else None
+        old_mean = self.mean(states, old_gram)
+        old_log_std = (
+            old_gram @ self.coefficients("log_std_theta") if self.state_dependent_std and old_gram is not None else None
+        )
+        self.bandwidth.zero_()  # not initialized: initialize() takes the statistics again
+        self.initialize(states)
+        for name in ("centres", "chol", "chol_inv", "theta", *(("log_std_theta",) if self.state_dependent_std else ())):
+            self._np(name)[:] = 0.0
+        self._np("n_centres_")[0] = 0
+        self._n_grown += 1
+        self.grow(states, self.max_centres)
+        n, batch = self.n_centres, states.shape[0]
+        kernel_features = self.gram(states) @ self._np("chol_inv")[:n, :n].T  # κ(S, C′) L′⁻ᵀ
+        design = np.hstack([kernel_features, self.linear_features(states)]) if self.linear else kernel_features
+        solution = ridge_fit(design, old_mean, REFRESH_RIDGE * batch)
+        self._np("theta")[:n] = solution[:n]
+        if self.linear:
+            self._np("linear_weights")[:] = solution[n:]
+        if old_log_std is not None:
+            self._np("log_std_theta")[:n] = ridge_fit(kernel_features, old_log_std, REFRESH_RIDGE * batch)
+        self._n_grown += 1  # the coordinates were written through numpy views
+        return float(np.sqrt(np.mean((self.mean(states) - old_mean) ** 2)))
 
     def loss_gradients(
         self,

@@ -20,6 +20,9 @@ from sb3_rkhs.common.policies import check_box_spaces
 from sb3_rkhs.common.validation import check_int, check_positive, check_real
 from sb3_rkhs.rkhs_sac.policies import LOG_STD_BOUNDS, KernelActor, RKHSSACPolicy
 
+#: a refresh takes the statistics and the dictionary on this many replay states per centre of the budget
+REFRESH_STATES_PER_CENTRE = 4
+
 SelfRKHSSAC = TypeVar("SelfRKHSSAC", bound="RKHSSAC")
 
 
@@ -44,8 +47,9 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     Choices (documented): the kernel's bandwidth (0.5·√d times each state dimension's standard
     deviation) and the linear part's standardisation are taken once, from the replay buffer when
     training starts (after ``learning_starts`` steps), so the dictionary's Gram matrix never
-    changes and its Cholesky factor is only extended; the log-std is state-independent unless
-    ``policy_kwargs=dict(state_dependent_std=True)`` makes it a second kernel expansion on the same
+    changes and its Cholesky factor is only extended (unless ``refresh_interval`` takes them
+    again); the log-std is state-independent unless ``policy_kwargs=dict(state_dependent_std=True)``
+    makes it a second kernel expansion on the same
     dictionary (on rkhs/PendulumSwingup-v0 at 10k steps, seed 0, the state-independent one learnt
     more: 175.8 against 156.9).
 
@@ -55,6 +59,11 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     :param actor_lr: the actor's Adam step in its RKHS coordinates; default 3e-3
     :param max_centres: the actor dictionary's budget; default 500
     :param centre_interval: gradient steps between two new dictionary centres; default 20
+    :param refresh_interval: gradient steps between two refreshes of the actor (0: never): the
+        bandwidth, the standardisation and the dictionary are taken again on
+        ``REFRESH_STATES_PER_CENTRE * max_centres`` replay states and the policy is refitted to what
+        it was on them (:meth:`~sb3_rkhs.rkhs_sac.policies.KernelActor.refresh`), and the actor's
+        Adam moments, which were in the old basis, start again; default 0
     :param buffer_size: size of the replay buffer; default 1_000_000
     :param learning_starts: env steps of uniformly random actions before learning starts; default 100
     :param batch_size: minibatch size of each gradient step; default 256
@@ -94,6 +103,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         actor_lr: float = 3e-3,
         max_centres: int = 500,
         centre_interval: int = 20,
+        refresh_interval: int = 0,
         buffer_size: int = 1_000_000,
         learning_starts: int = 100,
         batch_size: int = 256,
@@ -147,6 +157,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         self.n_threads = n_threads
         self.max_centres = max_centres
         self.centre_interval = centre_interval
+        self.refresh_interval = refresh_interval
         self.ent_coef = ent_coef
         self.target_update_interval = target_update_interval
         self.target_entropy = target_entropy
@@ -161,6 +172,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         check_positive("actor_lr", self.actor_lr)
         check_int("max_centres", self.max_centres, 1)
         check_int("centre_interval", self.centre_interval, 1)
+        check_int("refresh_interval", self.refresh_interval, 0)
         check_int("batch_size", self.batch_size, 1)
         check_int("buffer_size", self.buffer_size, 1)
         check_int("learning_starts", self.learning_starts, 0)
@@ -218,6 +230,8 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
             obs = data.observations.detach().cpu().numpy().astype(np.float64)
             next_obs = data.next_observations.detach().cpu().numpy().astype(np.float64)
+            if self.refresh_interval and self._n_updates and self._n_updates % self.refresh_interval == 0:
+                self._refresh_actor()
             if self._n_updates % self.centre_interval == 0:  # the dictionary grows before the step's kernel block
                 actor.grow(obs, 1)
             gram = actor.gram(obs) if actor.n_centres else None
@@ -271,6 +285,15 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         self.logger.record("train/sigma_presquash", float(np.mean(np.exp(actor.log_std_at(obs, gram)))))
         if ent_coef_losses:
             self.logger.record("train/ent_coef_loss", np.mean(ent_coef_losses))
+
+    def _refresh_actor(self) -> None:
+        """Refresh the actor on uniformly sampled replay states and restart its Adam moments."""
+        assert self.replay_buffer is not None
+        n_states = REFRESH_STATES_PER_CENTRE * self.max_centres
+        states = self.replay_buffer.sample(n_states, env=self._vec_normalize_env).observations
+        change = self.actor.refresh(states.detach().cpu().numpy().astype(np.float64))
+        self.actor.optimizer.state.clear()
+        self.logger.record("train/refresh_rmse", change)
 
     def _actor_step(
         self,
