@@ -15,7 +15,8 @@ Pendulum-v1:
 
 # Tuned: the best of 11 trials of `-optimize` (TPE, median pruner, 10k steps, seed 0), rounded.
 # Seeds 0-2 at 10k (10 deterministic episodes): 360.9, 360.5, 359.2, 97-98% of the DP optimum
-# (368.8); the defaults score 186.6, 168.1, 170.9. The defaults' policy swings up within about 50
+# (368.8); the defaults score 186.6, 168.1, 170.9. Seeds 0-9: IQM 360.0 [336.3, 360.9], worst 263.7
+# (seed 6), 8 of 10 at >= 95% (benchmarks/results/rkhs_sac/swingup_zoo_10k). The defaults' policy swings up within about 50
 # steps but does not hold the top. The two best trials share a shorter horizon and a faster
 # critic step (the other, stopped with the search, was at 359.8 after 8k steps with gamma 0.942,
 # learning_rate 2.8e-3 and the default bandwidth).
