@@ -194,6 +194,8 @@ def test_refresh_retakes_the_statistics_and_dictionary_and_refits_the_policy(sta
     assert np.sqrt(np.mean((fitted - target) ** 2)) < 0.5 * target.std()  # the fit explains most of it
     with pytest.raises(ValueError, match=r"\(N, 3\) states"):
         actor.refresh(shifted[:, :2])
+    with pytest.raises(ValueError, match="finite states"):
+        actor.refresh(np.where(np.arange(3) == 1, np.nan, shifted))
 
 
 def test_refresh_interval_refreshes_the_actor_and_restarts_its_adam_moments(tmp_path, monkeypatch):

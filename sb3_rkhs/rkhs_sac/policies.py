@@ -355,6 +355,8 @@ class KernelActor(nn.Module):
         states = np.asarray(states, dtype=np.float64)
         if states.ndim != 2 or states.shape[1] != self.obs_dim or states.shape[0] < 2:
             raise ValueError(f"refresh() takes (N, {self.obs_dim}) states with N >= 2, got shape {states.shape}")
+        if not np.all(np.isfinite(states)):
+            raise ValueError("refresh() takes finite states; got NaN or infinite values")
         old_gram = self.gram(states) if self.n_centres else None
         old_mean = self.mean(states, old_gram)
         old_log_std = (
