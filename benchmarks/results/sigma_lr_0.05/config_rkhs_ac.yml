@@ -1,0 +1,20 @@
+MountainCarContinuous-v0:
+  n_timesteps: 50000
+  policy: 'RKHSPolicy'
+  sigma_lr: 0.05
+Pendulum-v1:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+  sigma_lr: 0.05
+rkhs/PendulumSwingup-v0:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+  sigma_lr: 0.05
+rkhs/Toy-v0:
+  n_timesteps: 10000
+  policy: 'RKHSPolicy'
+  sigma_lr: 0.05
+Hopper-v5:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+  sigma_lr: 0.05
