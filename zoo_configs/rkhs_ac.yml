@@ -74,17 +74,22 @@ Pendulum-v1:
   n_steps: 1000
   step_kl: 0.01
 
-# A broad start (sigma_init 2 action half-ranges) reaches the goal on every seed tried; the
-# natural step on log sigma then narrows it.
+# A broad start (sigma_init 2 action half-ranges) and a slow natural step on log sigma
+# (sigma_lr 0.05): a seed that has not found the goal sees only the action cost, whose gradient
+# narrows sigma, and with the default sigma_lr 0.2 it narrowed before 3 of 10 seeds found it (the
+# entry without sigma_lr: 94.2, 93.3, 93.7, 94.0, 8.7, 89.8, 93.6, -0.2, 91.1, -0.4 on seeds 0-9,
+# 6 of 10 at 90; sigma_lr 0.05 with sigma_init 1: 7 of 10).
 # MountainCarContinuous-v0 measured
-# (results/suite/zoo/MountainCarContinuous-v0_20k/MountainCarContinuous-v0/rkhs_ac): seeds 0-2; 20k
-# env steps, deterministic evaluation on 20 episodes every 2k steps: final returns 93.85, 93.62,
-# 93.55 (mean 93.68, median 93.62; discounted 46.10). Median curve: -3.8 at 2k, 92.9 at 6k, 91.8 at
-# 10k, 93.5 at 12k, 93.5 at 16k, 93.6 at 20k.
+# (benchmarks/results/mcc_zoo_search/sigma_init_2_sigma_lr_0.05/MountainCarContinuous-v0/rkhs_ac):
+# seeds 0-9; 20k env steps, deterministic evaluation on 20 episodes every 2k steps: final returns
+# 93.62, 93.65, -1.57, 91.79, 91.57, 92.60, 92.89, 93.50, 92.68, 93.91 (mean 83.46, median 92.78;
+# discounted 40.91). Median curve: -18.9 at 2k, 16.9 at 6k, 88.0 at 10k, 91.2 at 12k, 92.3 at 16k,
+# 92.8 at 20k.
 MountainCarContinuous-v0:
   n_timesteps: 20000
   policy: 'RKHSPolicy'
   policy_kwargs: "dict(sigma_init=2.0)"
+  sigma_lr: 0.05
 
 # InvertedDoublePendulum-v5 measured
 # (results/suite/zoo/InvertedDoublePendulum-v5_100k/InvertedDoublePendulum-v5/rkhs_ac): seeds 0-2;
