@@ -45,10 +45,20 @@ rkhs/MountainCar-v0:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
+# Chosen at 30k steps (20 deterministic evaluation episodes; target 95% of the DP optimum, 350.4).
+# gamma 0.97 alone (the entry before): 5 of 10 seeds, its slow seeds still climbing at 30k. One
+# change at a time on seeds 0-9: step KL 0.01: 4 of 10; 20 epochs: 4; sigma_lr 0.4: 3; batches of
+# 400 steps: 5, of 500: 7; gamma 0.98: 6; step KL 0.01 with trust region 0.04: 6; sigma_init 0.5:
+# 0 of 4; batches of 500 with gamma 0.98: 8 of 10 but 5 of 10 on seeds 10-19. An Optuna search
+# (-optimize, 30 TPE trials of 30k steps on seed 4, 8 pruned; the trust-region space) put its best
+# trials at batches of 512 steps and bandwidth scales 0.53-0.76; this entry takes those two from
+# them: 18 of 20 seeds (0-19) at the target, IQM 361.0 [358.1, 362.8], worst 236.0 (seed 3).
 rkhs/PendulumSwingup-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
   gamma: 0.97
+  n_steps: 512
+  policy_kwargs: "dict(bandwidth_scale=0.55)"
 
 # rkhs/Quadcopter-v0 measured (results/suite/zoo/quadcopter_30k/quadcopter/rkhs_ac): seeds 0-2; 30k
 # env steps, deterministic evaluation on 20 episodes every 3k steps: final returns 38.17, 37.49,
