@@ -53,6 +53,11 @@ rkhs/MountainCar-v0:
 # (-optimize, 30 TPE trials of 30k steps on seed 4, 8 pruned; the trust-region space) put its best
 # trials at batches of 512 steps and bandwidth scales 0.53-0.76; this entry takes those two from
 # them: 18 of 20 seeds (0-19) at the target, IQM 361.0 [358.1, 362.8], worst 236.0 (seed 3).
+# rkhs/PendulumSwingup-v0 measured (benchmarks/results/suite10/zoo/pendulum_30k/pendulum/rkhs_ac):
+# seeds 0-9; 30k env steps, deterministic evaluation on 20 episodes every 3k steps: final returns
+# 356.80, 361.40, 363.38, 236.02, 366.63, 360.10, 364.81, 358.42, 364.73, 354.52 (mean 348.68,
+# median 360.75 = 98% of the DP optimum 368.8; discounted 66.61). Median curve: 122.7 at 3k, 243.9
+# at 9k, 360.2 at 15k, 359.7 at 18k, 360.5 at 24k, 360.8 at 30k.
 rkhs/PendulumSwingup-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
