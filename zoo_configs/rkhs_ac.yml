@@ -16,7 +16,8 @@
 # rkhs/MountainCar-v0, the same episodes for every run).
 
 # The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
-# docs/results.md): 16.5, 16.3, 16.7 at 10k steps on seeds 0-2 (97% of the optimum 16.96).
+# docs/results.md): 16.5, 16.3, 16.7, 16.3, 16.8, 16.8, 16.8, 16.9, 16.6, 16.8 at 10k steps on
+# seeds 0-9 (IQM 16.7, 98% of the optimum 16.96).
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
@@ -34,12 +35,8 @@ rkhs/Toy-v0:
 # chosen on seeds 0-5 (median of the six final returns on 1000 episodes): an ESS floor of 0.45 and 50
 # centres 18.3 (17.4, 16.0, 17.5 on seeds 3-5); sigma decay 0.98: 17.2; 10 episodes per batch:
 # 15.7-16.4; 30 episodes, decay 0.985: 15.8; sigma_init 3: 18.6; 100 centres: 18.4; 100 centres
-# with an ESS floor of 0.3: 18.7 (18.9, 19.5, 19.0, 18.5, 18.2, 16.9), this entry; the same with
-# sigma_init 3: 18.6, one seed at 6.9.
-# rkhs/MountainCar-v0 measured (results/suite/zoo/mountaincar_100k/mountaincar/rkhs_ac): seeds 0-2;
-# 100k env steps, deterministic evaluation on 1000 episodes every 10k steps: final returns 18.93,
-# 19.49, 18.98 (mean 19.13, median 18.98 = 92% of the DP optimum 20.71; discounted 8.41). Median
-# curve: 6.4 at 10k, 14.9 at 30k, 18.7 at 50k, 18.5 at 60k, 19.3 at 80k, 19.0 at 100k.
+# with an ESS floor of 0.3: 18.7 (18.9, 19.5, 19.0, 18.5, 18.2, 16.9), the entry of
+# zoo_configs/rkhs2.yml (measured there on seeds 0-9); the same with sigma_init 3: 18.6, one seed at 6.9.
 rkhs/MountainCar-v0:
   # the tuned entry of this task is the paper's learner's (zoo_configs/rkhs2.yml); this one sets the budget
   n_timesteps: 100000
@@ -65,10 +62,11 @@ rkhs/PendulumSwingup-v0:
   n_steps: 512
   policy_kwargs: "dict(bandwidth_scale=0.55)"
 
-# rkhs/Quadcopter-v0 measured (results/suite/zoo/quadcopter_30k/quadcopter/rkhs_ac): seeds 0-2; 30k
-# env steps, deterministic evaluation on 20 episodes every 3k steps: final returns 38.17, 37.49,
-# 38.95 (mean 38.20, median 38.17; discounted 28.48). Median curve: 20.0 at 3k, 27.8 at 9k, 34.3 at
-# 15k, 35.1 at 18k, 37.4 at 24k, 38.2 at 30k.
+# rkhs/Quadcopter-v0 measured (benchmarks/results/suite10/zoo/quadcopter_30k/quadcopter/rkhs_ac):
+# seeds 0-9; 30k env steps, deterministic evaluation on 20 episodes every 3k steps: final returns
+# 38.99, 38.29, 38.66, 38.59, 38.55, 37.50, 37.64, 38.53, 38.22, 36.76 (mean 38.17, median 38.41;
+# discounted 28.80). Median curve: 18.8 at 3k, 28.0 at 9k, 33.4 at 15k, 34.3 at 18k, 36.6 at 24k,
+# 38.4 at 30k.
 rkhs/Quadcopter-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
@@ -78,10 +76,11 @@ rkhs/Quadcopter-v0:
 # episodes) were better than batches that cut them (with gamma 0.9: -139 median against -215
 # for 500 steps and -283 for 1024), the cut segments bootstrapped by a value function still poor
 # at this budget; gamma 0.95 with step KL 0.01 was the most even (-133, -132, -124).
-# Pendulum-v1 measured (results/suite/zoo/Pendulum-v1_20k/Pendulum-v1/rkhs_ac): seeds 0-2; 20k env
-# steps, deterministic evaluation on 20 episodes every 2k steps: final returns -132.88, -132.32,
-# -123.95 (mean -129.72, median -132.32; discounted -109.53). Median curve: -1008.6 at 2k, -440.2 at
-# 6k, -134.1 at 10k, -133.3 at 12k, -132.5 at 16k, -132.3 at 20k.
+# Pendulum-v1 measured (benchmarks/results/suite10/zoo/Pendulum-v1_20k/Pendulum-v1/rkhs_ac): seeds
+# 0-9; 20k env steps, deterministic evaluation on 20 episodes every 2k steps: final returns -140.08,
+# -125.69, -123.58, -208.74, -192.21, -200.76, -132.27, -131.41, -139.11, -129.16 (mean -152.30,
+# median -135.69; discounted -112.06). Median curve: -994.2 at 2k, -549.7 at 6k, -139.6 at 10k,
+# -135.5 at 12k, -137.4 at 16k, -135.7 at 20k.
 Pendulum-v1:
   n_timesteps: 20000
   policy: 'RKHSPolicy'
@@ -95,7 +94,7 @@ Pendulum-v1:
 # entry without sigma_lr: 94.2, 93.3, 93.7, 94.0, 8.7, 89.8, 93.6, -0.2, 91.1, -0.4 on seeds 0-9,
 # 6 of 10 at 90; sigma_lr 0.05 with sigma_init 1: 7 of 10).
 # MountainCarContinuous-v0 measured
-# (benchmarks/results/mcc_zoo_search/sigma_init_2_sigma_lr_0.05/MountainCarContinuous-v0/rkhs_ac):
+# (benchmarks/results/suite10/zoo/MountainCarContinuous-v0_20k/MountainCarContinuous-v0/rkhs_ac):
 # seeds 0-9; 20k env steps, deterministic evaluation on 20 episodes every 2k steps: final returns
 # 93.62, 93.65, -1.57, 91.79, 91.57, 92.60, 92.89, 93.50, 92.68, 93.91 (mean 83.46, median 92.78;
 # discounted 40.91). Median curve: -18.9 at 2k, 16.9 at 6k, 88.0 at 10k, 91.2 at 12k, 92.3 at 16k,
@@ -107,23 +106,47 @@ MountainCarContinuous-v0:
   sigma_lr: 0.05
 
 # InvertedDoublePendulum-v5 measured
-# (results/suite/zoo/InvertedDoublePendulum-v5_100k/InvertedDoublePendulum-v5/rkhs_ac): seeds 0-2;
-# 100k env steps, deterministic evaluation on 20 episodes every 10k steps: final returns 9350.32,
-# 8912.25, 9359.70 (mean 9207.42, median 9350.32; discounted 934.83). Median curve: 212.1 at 10k,
-# 573.9 at 30k, 2386.5 at 51k, 9344.0 at 61k, 9359.5 at 81k, 9350.3 at 100k.
+# (benchmarks/results/suite10/zoo/InvertedDoublePendulum-v5_100k/InvertedDoublePendulum-v5/rkhs_ac):
+# seeds 0-9; 100k env steps, deterministic evaluation on 20 episodes every 10k steps: final returns
+# 8913.06, 8919.09, 8906.68, 8909.82, 7570.27, 6772.37, 9359.71, 9358.80, 8458.08, 9359.42 (mean
+# 8652.73, median 8911.44; discounted 905.06). Median curve: 186.2 at 10k, 532.8 at 30k, 6423.1 at
+# 51k, 9336.7 at 61k, 9122.6 at 81k, 8911.4 at 100k.
 InvertedDoublePendulum-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
 # The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
-# docs/results.md): 42.5, 32.8, 64.9 at 100k steps on seeds 0-2. rl_zoo3's gamma for Swimmer did
-# not help here: gamma 0.999 gave 39.5, 25.4, 37.9 and 0.9999 gave 85.9, 29.2, 35.9.
+# docs/results.md): 20.6, 41.5, 69.4, 44.8, 86.7, 68.9, 67.6, 45.2, 36.4, 42.6 at 100k steps on
+# seeds 0-9 (IQM 51.8). rl_zoo3's gamma for Swimmer did not help (an earlier version, seeds 0-2):
+# gamma 0.999 gave 39.5, 25.4, 37.9 and 0.9999 gave 85.9, 29.2, 35.9.
 Swimmer-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
 # The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
-# docs/results.md): -6.1, -6.1, -6.1 at 100k steps on seeds 0-2.
+# docs/results.md): -6.1, -5.8, -5.7, -5.4, -5.3, -6.3, -6.1, -6.0, -5.0, -6.1 at 100k steps on
+# seeds 0-9 (IQM -5.8).
 Reacher-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
+
+# The constructor's defaults (gamma 0.99) leave most seeds lunging once and falling at 100k steps
+# (IQM 569.4 over seeds 0-9; PPO's defaults 1327.6): a fall 100 steps ahead weighs little against
+# the forward reward now. gamma 0.995 alone was chosen on seeds 7-9 (against batches of 2048
+# steps, 800 centres, trust region 0.04): IQM 1743.3 over seeds 0-9 (below). An Optuna search (-optimize, 30
+# TPE trials of 100k steps on seed 4, 11 pruned; gamma 0.912-0.998, lambda 0.8-1, batches of
+# 128-2048 steps, 5-20 epochs, step KL 0.001-0.019, trust region 0.005-0.061, sigma_init 0.1-2,
+# sigma_lr 0.02-0.51, bandwidth scale 0.28-4, 100-800 centres) put each of its trials above 1000
+# at gamma 0.995-0.998 with batches of 2048 steps and 20 epochs; its best (2980 on its seed:
+# gamma 0.998, step KL 0.019, trust region 0.026, sigma_lr 0.048, sigma_init 1.4, bandwidth scale
+# 1.8, 200 centres) scored 648.8, 2208.9, 542.0, 449.8 on seeds 0-3, below gamma 0.995 alone on
+# the same seeds, and was dropped.
+# Hopper-v5 measured (benchmarks/results/hopper_search/gamma_0.995/Hopper-v5/rkhs_ac): seeds 0-9;
+# 100k env steps, deterministic evaluation on 10 episodes every 10k steps: final returns 1032.26,
+# 1414.69, 2177.19, 2166.62, 1600.89, 1407.95, 1219.07, 2677.67, 2257.66, 1692.59 (mean 1764.66,
+# median 1646.74; discounted 205.45). Median curve: 221.5 at 10k, 354.3 at 30k, 942.1 at 51k, 926.0
+# at 61k, 1426.4 at 81k, 1646.7 at 100k.
+Hopper-v5:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+  gamma: 0.995
