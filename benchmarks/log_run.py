@@ -4,8 +4,8 @@ The sweep runner records only the evaluation curve. This script builds the same 
 builds for (algorithm, env, config set, seed) and trains it with SB3's CSV (and optionally
 TensorBoard) logger, one row per iteration: the ``train/*`` keys (σ, the critic's R², the step
 size, the ESS of the importance line search, the dictionary size, ...), ``rollout/*`` and
-``time/*``. Env steps are the run's own: the same budget and seed give the run of the table (on
-the same machine).
+``time/*``. The model is the one the runner builds (same entry, budget and seed); the runner's
+evaluation callback is not attached, so no evaluation curve is recorded here.
 
     python benchmarks/log_run.py --env rkhs/MountainCar-v0 --algo rkhs2 --seed 6 --out logs/mc_seed6
     python benchmarks/log_run.py --env Hopper-v5 --algo rkhs_ac --set defaults --seed 9 --out logs/hopper9 --tensorboard

@@ -50,11 +50,15 @@ def test_log_run_logs_every_iteration_and_trains_the_runners_model(tmp_path):
     assert steps == sorted(steps) and steps[-1] == 600
 
     # the sweep runner's model for the same (algo, env, set, seed), trained without a logger
-    torch.set_num_threads(1)
-    with threadpool_limits(limits=1):
-        config = resolve_config("rkhs_ac", TOY, default_config_dir(), 600, config_set="defaults")
-        built = build_model(config, 3)
-        built.model.learn(built.n_timesteps)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # single-threaded, as the script's run
+    try:
+        with threadpool_limits(limits=1):
+            config = resolve_config("rkhs_ac", TOY, default_config_dir(), 600, config_set="defaults")
+            built = build_model(config, 3)
+            built.model.learn(built.n_timesteps)
+    finally:
+        torch.set_num_threads(threads)
     logged = RKHSActorCritic.load(out / "model.zip", device="cpu")
     obs = np.random.default_rng(0).uniform(-1.0, 1.0, size=(16, *logged.observation_space.shape))
     np.testing.assert_array_equal(
