@@ -12,7 +12,9 @@ design). The target: that spread within ±50 MiB, and the dictionary never above
     python benchmarks/rkhs_sac_memory.py --env Pendulum-v1 --timesteps 20000 --every 2000
 
 Pure RKHSSAC defaults (one BLAS and one torch thread, as the sweep runner uses); a run of 300k
-steps takes about 80 minutes on one core of a 2-core machine.
+steps takes about 80 minutes of a core when the machine is otherwise idle, and much longer beside
+other processes. Each sample is printed (and flushed) as it is taken, so a run that is stopped early
+still leaves its curve.
 """
 
 import argparse
@@ -49,10 +51,11 @@ class MemoryProbe(BaseCallback):
     """Records (env steps, dictionary size, resident MiB, resident MiB less the buffer's rows).
 
     :param every: env steps between samples
+    :param verbose: 1 to print each sample as it is taken
     """
 
-    def __init__(self, every: int) -> None:
-        super().__init__()
+    def __init__(self, every: int, verbose: int = 0) -> None:
+        super().__init__(verbose)
         self.every = every
         self.rows: list[tuple[int, int, float, float]] = []
 
@@ -60,7 +63,14 @@ class MemoryProbe(BaseCallback):
         model = self.model
         assert isinstance(model, RKHSSAC)
         rss = resident_bytes() / 2**20
-        self.rows.append((model.num_timesteps, model.actor.n_centres, rss, rss - buffer_filled_bytes(model) / 2**20))
+        row = (model.num_timesteps, model.actor.n_centres, rss, rss - buffer_filled_bytes(model) / 2**20)
+        self.rows.append(row)
+        if self.verbose:
+            print(
+                f"sample: {row[0]:,} env steps, {row[1]} centres, resident {row[2]:.1f} MiB, "
+                f"less the buffer's rows {row[3]:.1f} MiB",
+                flush=True,
+            )
 
     def _on_training_start(self) -> None:
         self._sample()
@@ -83,7 +93,7 @@ def main() -> None:
 
     torch.set_num_threads(1)
     model = RKHSSAC("RKHSSACPolicy", args.env, seed=args.seed)
-    probe = MemoryProbe(args.every)
+    probe = MemoryProbe(args.every, verbose=1)
     start = time.perf_counter()
     model.learn(args.timesteps, callback=probe)
     seconds = time.perf_counter() - start
