@@ -3,14 +3,18 @@
 Trains each ``zoo_configs/paper/rkhs_ac.yml`` entry (the paper's Algorithm 1 settings, tuned per
 task) over several seeds (every env step counted, line search included), evaluates the
 deterministic policy on ``--eval-episodes`` episodes every budget/``--evals`` steps, and prints
-each target with PASS, FAIL or NOT RUN:
+each target with PASS, FAIL or NOT RUN. A target holds when the interquartile mean (IQM) of its
+statistic over the seeds meets it and at least 80% of the seeds do (8 of 10):
 
-- Toy: median steps to 95% of the undiscounted optimum <= 10k;
-- MountainCar: median steps to 90% of the undiscounted optimum <= 200k;
-- PendulumSwingup: median final discounted return >= 60 within 1M steps;
-- Quadcopter: mean final return >= that of SB3's PPO and of SAC at the same budget, same run.
+- Toy: steps to 95% of the undiscounted optimum <= 10k (a seed that never reaches it counts as
+  infinitely many steps);
+- MountainCar: steps to 90% of the undiscounted optimum <= 200k;
+- PendulumSwingup: final discounted return >= 60 within 1M steps;
+- Quadcopter: final return >= the IQM of SB3's PPO and of SAC at the same budget, same run.
 
-    python benchmarks/paper_targets.py --envs toy,mountaincar --seeds 5
+Each line also gives the final returns' IQM with its 95% percentile-bootstrap interval and the worst seed.
+
+    python benchmarks/paper_targets.py --envs toy,mountaincar --seeds 10 --workers 1
 
 Evaluation episodes (``--eval-episodes`` overrides, for every env): 1000 on MountainCar, 50
 elsewhere. MountainCar is very noisy: one episode's return has a standard deviation of about 13
@@ -25,12 +29,14 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+from suite_targets import seeds_needed
 
 from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import env_grid, run_sweep
 from sb3_rkhs.experiments.configs import ENVS, default_config_dir, run_label, short_name
 from sb3_rkhs.experiments.grid import EVAL_SEED
 from sb3_rkhs.experiments.report import Run, read_run
+from sb3_rkhs.experiments.stats import bootstrap_ci, iqm
 
 #: env -> (target kind, fraction or threshold, budget)
 TARGETS = {
@@ -64,43 +70,72 @@ def runs_of(results: Path, env_id: str, algo: str) -> list[Run]:
     return [read_run(path) for path in sorted(folder.glob("seed_*.csv"))]
 
 
+def _seed_verdict(ok_iqm: bool, meets: list[bool]) -> str:
+    """PASS when the IQM meets the target and 80% of the seeds do, rounded up (the suite's rule)."""
+    n_ok = int(sum(meets))
+    ok = ok_iqm and n_ok >= seeds_needed(len(meets))
+    return f"{n_ok}/{len(meets)} seeds meet it, IQM {'meets' if ok_iqm else 'misses'} it: {'PASS' if ok else 'FAIL'}"
+
+
+def _iqm_ci(values: list[float], digits: int = 2) -> str:
+    """``IQM [low, high]`` over the seeds (the interval: 95% percentile bootstrap; none for one seed)."""
+    interval = bootstrap_ci(values) if len(values) > 1 else None
+    ci = f" [{interval[0]:.{digits}f}, {interval[1]:.{digits}f}]" if interval else ""
+    return f"{iqm(values):.{digits}f}{ci}"
+
+
 def verdict(env_id: str, results: Path) -> str:
+    """The target's line: final returns (IQM [95% CI], worst seed), the target's per-seed statistic,
+    how many seeds meet it, and PASS when the IQM and at least 80% of the seeds meet it.
+
+    :param env_id: one of :data:`TARGETS`
+    :param results: the results folder of the sweep
+    """
     kind, value, budget = TARGETS[env_id]
     runs = runs_of(results, env_id, "rkhs_ac")
     if not runs:
         return f"{env_id}: NOT RUN"
     finals = [run.curve.undiscounted[-1] for run in runs]
     disc = [run.curve.discounted[-1] for run in runs]
+    worst = int(np.argmin(finals))
     share = ""
     if kind == "steps_to_fraction":
-        share = f" = {np.median(finals) / REFERENCE_OPTIMA[env_id]['undiscounted']:.0%} of the optimum"
+        share = f" = {iqm(finals) / REFERENCE_OPTIMA[env_id]['undiscounted']:.0%} of the optimum"
     head = (
-        f"{env_id}: {len(runs)} seeds, final return {np.median(finals):.2f} (median{share}), "
-        f"discounted {np.median(disc):.2f}"
+        f"{env_id}: {len(runs)} seeds, final return IQM {_iqm_ci(finals)}{share}, worst {finals[worst]:.2f} "
+        f"(seed {runs[worst].seed}), discounted IQM {iqm(disc):.2f}"
     )
     if kind == "steps_to_fraction":
         optimum = REFERENCE_OPTIMA[env_id]["undiscounted"]
         reached = [run.curve.steps_to(value * optimum) for run in runs]
-        steps = np.median([np.inf if r is None else r for r in reached])
-        ok = steps <= budget
+        steps = [np.inf if r is None else float(r) for r in reached]
+        per_seed = ", ".join("never" if r is None else str(r) for r in reached)
         line = (
-            f"{head}; median steps to {value:.0%} of {optimum}: "
-            f"{steps:.0f} (target <= {budget}): {'PASS' if ok else 'FAIL'}"
+            f"{head}\n    steps to {value:.0%} of {optimum} per seed: {per_seed}; IQM {iqm(steps):.0f} "
+            f"(target <= {budget}); {_seed_verdict(iqm(steps) <= budget, [x <= budget for x in steps])}"
         )
         if env_id in EVAL_EPISODES:
             n_eval = EVAL_EPISODES[env_id]
             line += f"\n    ({n_eval} evaluation episodes per point; {dp_reference(env_id, n_eval)})"
         return line
     if kind == "final_discounted":
-        ok = np.median(disc) >= value and all(run.curve.steps[-1] <= budget for run in runs)
-        return f"{head}; target discounted >= {value} within {budget} steps: {'PASS' if ok else 'FAIL'}"
+        within = all(run.curve.steps[-1] <= budget for run in runs)
+        meets = [d >= value and within for d in disc]
+        per_seed = ", ".join(f"{d:.1f}" for d in disc)
+        return (
+            f"{head}\n    final discounted per seed: {per_seed} (target >= {value} within {budget} steps); "
+            f"{_seed_verdict(iqm(disc) >= value and within, meets)}"
+        )
     others = {algo: runs_of(results, env_id, algo) for algo in ("ppo", "sac")}
     if not all(others.values()):
         return f"{head}; PPO/SAC not run: NOT RUN"
-    means = {algo: np.mean([run.curve.undiscounted[-1] for run in runs]) for algo, runs in others.items()}
-    mine = float(np.mean(finals))
-    ok = all(mine >= m for m in means.values())
-    return f"{head}; mean {mine:.2f} vs PPO {means['ppo']:.2f}, SAC {means['sac']:.2f}: {'PASS' if ok else 'FAIL'}"
+    bars = {algo: iqm([run.curve.undiscounted[-1] for run in runs]) for algo, runs in others.items()}
+    bar = max(bars.values())
+    sizes = ", ".join(f"{algo.upper()} {bars[algo]:.2f} ({len(others[algo])} seeds)" for algo in others)
+    return (
+        f"{head}\n    final return per seed: {', '.join(f'{f:.1f}' for f in finals)}; target: above the IQMs of "
+        f"{sizes}; {_seed_verdict(iqm(finals) >= bar, [f >= bar for f in finals])}"
+    )
 
 
 def main() -> None:
@@ -117,6 +152,7 @@ def main() -> None:
     parser.add_argument("--evals", type=int, default=20, help="evaluation points per run")
     parser.add_argument("--quadcopter-steps", type=int, default=100_000, help="the quadcopter race's budget")
     parser.add_argument("--engine", default="process")
+    parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: one per core)")
     parser.add_argument("--report-only", action="store_true", help="print the verdicts of existing results")
     args = parser.parse_args()
     results = Path(args.results)
@@ -134,7 +170,7 @@ def main() -> None:
                 eval_every=max(1, budget // args.evals),
                 eval_episodes=args.eval_episodes or EVAL_EPISODES.get(env_id, DEFAULT_EVAL_EPISODES),
             )
-            run_sweep(jobs, results, engine=args.engine)
+            run_sweep(jobs, results, engine=args.engine, workers=args.workers)
     print()
     for env_id in TARGETS:
         print(verdict(env_id, results))
