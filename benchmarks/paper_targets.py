@@ -1,7 +1,7 @@
 """The paper configs' learning targets on the paper's four tasks, through the sweep runner.
 
-Trains each ``zoo_configs/paper/rkhs_ac.yml`` entry (the paper's Algorithm 1 settings, tuned per
-task) over several seeds (every env step counted, line search included), evaluates the
+Trains each ``zoo_configs/paper/rkhs2.yml`` entry with :class:`~sb3_rkhs.PaperRKHSActorCritic` (the
+paper's Algorithm 1, sweep key ``rkhs2``; the settings tuned per task) over several seeds (every env step counted, line search included), evaluates the
 deterministic policy on ``--eval-episodes`` episodes every budget/``--evals`` steps, and prints
 each target with PASS, FAIL or NOT RUN. A target holds when the interquartile mean (IQM) of its
 statistic over the seeds meets it and at least 80% of the seeds do (8 of 10):
@@ -50,6 +50,8 @@ EVAL_EPISODES = {"rkhs/MountainCar-v0": 1000}
 DEFAULT_EVAL_EPISODES = 50
 #: the config set of the targets
 CONFIG_SET = "paper"
+#: the learner whose targets these are: the paper's Algorithm 1 (PaperRKHSActorCritic)
+LEARNER = "rkhs2"
 
 
 def dp_reference(env_id: str, n_episodes: int) -> str:
@@ -92,7 +94,7 @@ def verdict(env_id: str, results: Path) -> str:
     :param results: the results folder of the sweep
     """
     kind, value, budget = TARGETS[env_id]
-    runs = runs_of(results, env_id, "rkhs_ac")
+    runs = runs_of(results, env_id, LEARNER)
     if not runs:
         return f"{env_id}: NOT RUN"
     finals = [run.curve.undiscounted[-1] for run in runs]
@@ -159,7 +161,7 @@ def main() -> None:
     env_ids = [ENVS.get(name, name) for name in args.envs.split(",")]
     if not args.report_only:
         for env_id in env_ids:
-            algos = ["rkhs_ac", "ppo", "sac"] if env_id == "rkhs/Quadcopter-v0" else ["rkhs_ac"]
+            algos = [LEARNER, "ppo", "sac"] if env_id == "rkhs/Quadcopter-v0" else [LEARNER]
             budget = args.quadcopter_steps if env_id == "rkhs/Quadcopter-v0" else TARGETS[env_id][2]
             jobs = env_grid(
                 [env_id],

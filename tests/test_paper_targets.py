@@ -57,13 +57,15 @@ def test_steps_target_counts_seeds_that_never_reach_it_as_misses(targets, tmp_pa
     # 95% of the Toy's optimum 16.9 is 16.055; seeds 0-7 reach it at 2000 steps, seeds 8-9 never
     for seed in range(10):
         final = 16.5 if seed < 8 else 10.0
-        write_run(tmp_path, TOY, "rkhs_ac", seed, [(0, 2.0, 1.8), (2000, final, 0.9 * final), (10000, final, 15.0)])
+        write_run(
+            tmp_path, TOY, targets.LEARNER, seed, [(0, 2.0, 1.8), (2000, final, 0.9 * final), (10000, final, 15.0)]
+        )
     line = targets.verdict(TOY, tmp_path)
     assert "never, never" in line
     assert "IQM 2000" in line  # the middle six of 2000 x 8, inf x 2
     assert "8/10 seeds meet it" in line and line.endswith("PASS")
     assert "worst 10.00 (seed 8)" in line
-    write_run(tmp_path, TOY, "rkhs_ac", 7, [(0, 2.0, 1.8), (10000, 10.0, 9.0)])
+    write_run(tmp_path, TOY, targets.LEARNER, 7, [(0, 2.0, 1.8), (10000, 10.0, 9.0)])
     line = targets.verdict(TOY, tmp_path)
     assert "7/10 seeds meet it" in line and line.endswith("FAIL"), "7 of 10 is below 80%"
 
@@ -72,7 +74,7 @@ def test_steps_target_fails_when_the_iqm_of_steps_is_beyond_the_budget(targets, 
     # seeds 0-4 reach 95% at 2000 steps; 5-9 never: the IQM's middle six hold infinities
     for seed in range(10):
         final = 16.5 if seed < 5 else 10.0
-        write_run(tmp_path, TOY, "rkhs_ac", seed, [(0, 2.0, 1.8), (2000, final, 0.9 * final)])
+        write_run(tmp_path, TOY, targets.LEARNER, seed, [(0, 2.0, 1.8), (2000, final, 0.9 * final)])
     line = targets.verdict(TOY, tmp_path)
     assert "IQM inf" in line and "IQM misses it: FAIL" in line
 
@@ -80,7 +82,7 @@ def test_steps_target_fails_when_the_iqm_of_steps_is_beyond_the_budget(targets, 
 def test_final_discounted_target_uses_the_iqm_and_the_seed_share(targets, tmp_path):
     discounted = [64.0, 63.0, 62.0, 61.0, 65.0, 66.0, 60.5, 61.5, 59.0, 58.0]
     for seed, d in enumerate(discounted):
-        write_run(tmp_path, PENDULUM, "rkhs_ac", seed, [(0, 20.0, 3.0), (1_000_000, 350.0, d)])
+        write_run(tmp_path, PENDULUM, targets.LEARNER, seed, [(0, 20.0, 3.0), (1_000_000, 350.0, d)])
     line = targets.verdict(PENDULUM, tmp_path)
     assert f"discounted IQM {np.mean(sorted(discounted)[2:8]):.2f}" in line
     assert "8/10 seeds meet it, IQM meets it: PASS" in line
@@ -88,7 +90,7 @@ def test_final_discounted_target_uses_the_iqm_and_the_seed_share(targets, tmp_pa
 
 def test_quadcopter_target_is_above_both_baselines_iqm(targets, tmp_path):
     for seed in range(5):
-        write_run(tmp_path, QUADCOPTER, "rkhs_ac", seed, [(0, 1.0, 1.0), (30000, 36.0 - 0.1 * seed, 26.0)])
+        write_run(tmp_path, QUADCOPTER, targets.LEARNER, seed, [(0, 1.0, 1.0), (30000, 36.0 - 0.1 * seed, 26.0)])
         write_run(tmp_path, QUADCOPTER, "ppo", seed, [(0, 1.0, 1.0), (30000, 28.0, 20.0)])
     assert targets.verdict(QUADCOPTER, tmp_path).endswith("NOT RUN"), "SAC has not run"
     for seed in range(5):
