@@ -3,12 +3,15 @@
 A thin caller of the sweep runner (``sb3_rkhs.experiments``): the runs are the ``defaults`` config
 set (no hyperparameter passed, only the env and the seed), evaluated with the deterministic policy
 every ``--eval-every`` env steps on ``--eval-episodes`` episodes of their own (the ``per_seed``
-evaluation-seed convention). Prints per seed and as the median: env steps to reach the target
-share of the optimum (every training step counted), the final undiscounted and discounted
-returns, and the training wall seconds.
+evaluation-seed convention). Prints per seed, as the median and as the interquartile mean (IQM):
+env steps to reach the target share of the optimum (every training step counted; a seed that
+never reaches it counts as infinitely many), the final undiscounted and discounted returns, and
+the training wall seconds; then the final return's IQM with its 95% bootstrap interval and the
+worst seed. The target holds when the IQM of the steps and 80% of the seeds (rounded up) are
+within the budget.
 
-    python benchmarks/toy_defaults.py --seeds 5 --timesteps 10000
-    python benchmarks/toy_defaults.py --seeds 5 --timesteps 10000 --paper-settings   # Algorithm 1's settings
+    python benchmarks/toy_defaults.py --seeds 10 --timesteps 10000
+    python benchmarks/toy_defaults.py --seeds 10 --timesteps 10000 --paper-settings   # Algorithm 1's settings
 
 ``--paper-settings`` runs PaperRKHSActorCritic's defaults (the paper's Algorithm 1, which
 RKHSActorCritic ran by default before the trust region became its learner).
@@ -18,11 +21,13 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+from suite_targets import seeds_needed
 
 from sb3_rkhs.envs import REFERENCE_OPTIMA
 from sb3_rkhs.experiments import env_grid, run_sweep
 from sb3_rkhs.experiments.configs import default_config_dir
 from sb3_rkhs.experiments.report import read_run
+from sb3_rkhs.experiments.stats import bootstrap_ci, iqm
 
 ENV = "rkhs/Toy-v0"
 
@@ -32,7 +37,7 @@ COARSE_OPTIMUM = 16.96
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--timesteps", type=int, default=10_000)
     parser.add_argument("--eval-every", type=int, default=200, help="env steps between evaluations")
     parser.add_argument("--eval-episodes", type=int, default=20)
@@ -83,10 +88,25 @@ def main() -> None:
             f"{curve.undiscounted[-1]:>14.2f} "
             f"{curve.discounted[-1]:>12.2f} {curve.undiscounted[-1] / optimum:>7.1%} {curve.seconds[-1]:>8.1f}"
         )
-    med = np.median(np.array(rows), axis=0)
-    print(f"{'med':>4} {med[0]:>13.0f} {med[1]:>14.2f} {med[2]:>12.2f} {med[1] / optimum:>7.1%} {med[3]:>8.1f}")
-    verdict = "PASS" if med[0] <= args.timesteps else "FAIL"
-    print(f"\nmedian steps to {args.target:.0%} of optimum: {med[0]:.0f} (target <= {args.timesteps}): {verdict}")
+    table = np.array(rows)
+    med = np.median(table, axis=0)
+    middle = np.array([iqm(table[:, k]) for k in range(table.shape[1])])
+    for name, row in (("med", med), ("iqm", middle)):
+        print(f"{name:>4} {row[0]:>13.0f} {row[1]:>14.2f} {row[2]:>12.2f} {row[1] / optimum:>7.1%} {row[3]:>8.1f}")
+    steps, finals = table[:, 0], table[:, 1]
+    meeting = int(np.sum(steps <= args.timesteps))
+    ok = middle[0] <= args.timesteps and meeting >= seeds_needed(len(runs))
+    worst = int(np.argmin(finals))
+    interval = bootstrap_ci(finals) if len(runs) > 1 else (finals[0], finals[0])
+    print(
+        f"\nfinal return: IQM {middle[1]:.2f} [{interval[0]:.2f}, {interval[1]:.2f}] (95% bootstrap), "
+        f"worst {finals[worst]:.2f} (seed {runs[worst].seed})"
+    )
+    print(
+        f"steps to {args.target:.0%} of optimum: IQM {middle[0]:.0f}, median {med[0]:.0f}; {meeting}/{len(runs)} "
+        f"seeds within {args.timesteps} (target: the IQM and {seeds_needed(len(runs))} seeds): "
+        f"{'PASS' if ok else 'FAIL'}"
+    )
 
 
 if __name__ == "__main__":
