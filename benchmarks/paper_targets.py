@@ -1,8 +1,9 @@
 """The paper configs' learning targets on the paper's four tasks, through the sweep runner.
 
 Trains each ``zoo_configs/paper/rkhs2.yml`` entry with :class:`~sb3_rkhs.PaperRKHSActorCritic` (the
-paper's Algorithm 1, sweep key ``rkhs2``; the settings tuned per task) over several seeds (every env step counted, line search included), evaluates the
-deterministic policy on ``--eval-episodes`` episodes every budget/``--evals`` steps, and prints
+paper's Algorithm 1, sweep key ``rkhs2``; the settings tuned per task) over several seeds (every
+env step counted, line search included), evaluates the deterministic policy on
+``--eval-episodes`` episodes every budget/``--evals`` steps, and prints
 each target with PASS, FAIL or NOT RUN. A target holds when the interquartile mean (IQM) of its
 statistic over the seeds meets it and at least 80% of the seeds do (8 of 10):
 
