@@ -17,18 +17,25 @@ own ``zoo_configs/<algo>.yml`` (installed inside the package), or, for the paper
 which have only the paper's settings, ``zoo_configs/paper/<algo>.yml``, from any working directory.
 The ``rkhs/*`` envs are registered on import, so ``--gym-packages`` is not needed (and
 ``record_video`` has no such flag). Several ``-optimize`` workers given the same ``--storage`` and
-``--study-name`` share one study. The zoo's code runs unchanged: this module only adds entries to
-``rl_zoo3.ALGOS`` and to its hyperparameter sampler and converter tables, then calls the zoo.
+``--study-name`` share one study. The zoo's code runs unchanged but for one change to ``-optimize``
+(:class:`ExperimentManager`): a trial's sampled ``policy_kwargs`` update the entry's instead of
+replacing them. Otherwise this module only adds entries to ``rl_zoo3.ALGOS`` and to its
+hyperparameter sampler and converter tables, then calls the zoo.
 """
 
 import argparse
+import functools
 import importlib
 import runpy
 import sys
+from collections.abc import Callable
+from typing import Any
 
 try:
     import rl_zoo3
+    import rl_zoo3.exp_manager
     import rl_zoo3.hyperparams_opt
+    import rl_zoo3.train
 except ModuleNotFoundError as exc:  # the [zoo] extra is not installed
     if exc.name != "rl_zoo3":
         raise
@@ -43,12 +50,61 @@ from sb3_rkhs.hyperparams import SAMPLERS
 
 COMMANDS = ("train", "enjoy", "record_video")
 
+#: the ``policy_kwargs`` of the entry being tuned, which the package's samplers extend (set by
+#: :meth:`ExperimentManager.hyperparameters_optimization` before any trial starts, read by the trials)
+_ENTRY_POLICY_KWARGS: dict[str, Any] = {}
+
+
+def keeping_entry_policy_kwargs(sampler: Callable[..., dict[str, Any]]) -> Callable[..., dict[str, Any]]:
+    """``sampler``, but the ``policy_kwargs`` it returns extend the tuned entry's instead of replacing them.
+
+    rl_zoo3 builds a trial's model from ``{**entry, **sampled}``, so an entry's policy options that
+    the search does not sample (``linear=False``, a per-dimension ``bandwidth``) would be dropped
+    and the search would tune another model than the entry's. Sampled keys win over the entry's.
+
+    :param sampler: one of the package's Optuna samplers, ``(trial, n_actions, n_envs, additional_args) -> kwargs``
+    :return: the wrapped sampler
+    """
+
+    @functools.wraps(sampler)
+    def sample(*args: Any, **kwargs: Any) -> dict[str, Any]:
+        sampled = sampler(*args, **kwargs)
+        if "policy_kwargs" in sampled and _ENTRY_POLICY_KWARGS:
+            sampled = {**sampled, "policy_kwargs": {**_ENTRY_POLICY_KWARGS, **sampled["policy_kwargs"]}}
+        return sampled
+
+    return sample
+
+
+class ExperimentManager(rl_zoo3.exp_manager.ExperimentManager):
+    """rl_zoo3's experiment manager; in ``-optimize`` the trials keep the entry's policy options.
+
+    Each trial's ``policy_kwargs`` are the entry's updated with the sampled ones (see
+    :func:`keeping_entry_policy_kwargs`). ``--trial-id`` (train the study's trial again) still
+    takes the trial's ``policy_kwargs`` as the zoo does: give the entry's other policy options with
+    ``--hyperparams policy_kwargs:"dict(...)"``.
+    """
+
+    def hyperparameters_optimization(self) -> None:
+        """Run the zoo's study with the entry's ``policy_kwargs`` made visible to the samplers."""
+        entry = self._hyperparams.get("policy_kwargs") or {}
+        if not isinstance(entry, dict):
+            raise ValueError(f"the entry's policy_kwargs must be a dict (or a string of one), got {entry!r}")
+        _ENTRY_POLICY_KWARGS.clear()
+        _ENTRY_POLICY_KWARGS.update(entry)
+        try:
+            super().hyperparameters_optimization()
+        finally:
+            _ENTRY_POLICY_KWARGS.clear()
+
 
 def register() -> None:
-    """Add the package's algorithms to ``rl_zoo3.ALGOS`` and their samplers to the zoo's Optuna tables."""
+    """Add the package's algorithms to ``rl_zoo3.ALGOS``, their samplers to the zoo's Optuna tables, and
+    make ``train`` use :class:`ExperimentManager`."""
     rl_zoo3.ALGOS.update(ALGOS)
+    rl_zoo3.train.ExperimentManager = ExperimentManager  # type: ignore[misc]  # the name train() builds
     for key, (sampler, converter) in SAMPLERS.items():
-        rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[key] = sampler
+        rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER[key] = keeping_entry_policy_kwargs(sampler)
         rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER[key] = converter  # type: ignore[assignment]  # a plain dict of functions
 
 

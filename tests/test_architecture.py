@@ -41,6 +41,20 @@ def test_each_learner_has_only_its_own_rules_arguments():
         ParametricActorCritic("ParametricPolicy", TOY, fisher_ridge=0.1)
 
 
+def test_a_subclass_keeps_its_own_constructor_and_the_argument_check():
+    built: list[dict] = []
+
+    class Recording(PaperRKHSActorCritic):
+        def __init__(self, *args, note: str = "", **kwargs):
+            built.append({"note": note, **kwargs})
+            super().__init__(*args, **kwargs)
+
+    model = Recording("RKHSPolicy", TOY, note="x", n_episodes=3)
+    assert built == [{"note": "x", "n_episodes": 3}] and model.n_episodes == 3
+    with pytest.raises(TypeError, match="fisher_ridge is an argument of NaturalActorCritic"):
+        Recording("RKHSPolicy", TOY, fisher_ridge=0.1)
+
+
 def test_an_argument_of_a_rule_that_is_not_chosen_warns_and_the_defaults_do_not():
     with warnings.catch_warnings():
         warnings.simplefilter("error")

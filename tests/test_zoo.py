@@ -247,6 +247,38 @@ def test_optimize_fills_a_shared_sqlite_study(tmp_path):
         assert np.isfinite(trial.value) and 0.0 <= trial.value <= 20.0  # a Toy return: 20 rewards in [0, 1]
 
 
+def test_optimize_trials_keep_the_entry_policy_options(tmp_path, monkeypatch):
+    """A trial's model gets the entry's policy options that the search does not sample (here
+    ``linear=False`` and a fixed ``bandwidth``), and the sampled ones over the entry's."""
+    import rl_zoo3
+
+    from sb3_rkhs import zoo as zoo_module
+
+    built: list[dict] = []
+
+    class Recording(PaperRKHSActorCritic):
+        def __init__(self, *args, **kwargs):
+            built.append(dict(kwargs.get("policy_kwargs") or {}))
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setitem(zoo_module.ALGOS, "rkhs2", Recording)
+    monkeypatch.setitem(rl_zoo3.ALGOS, "rkhs2", Recording)
+    config = tmp_path / "rkhs2.yml"
+    config.write_text(
+        f"{TOY}:\n  n_timesteps: 200\n  policy: 'RKHSPolicy'\n  n_episodes: 5\n"
+        '  policy_kwargs: "dict(sigma_init=0.7, bandwidth=0.4, linear=False)"\n'
+    )
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "argv", sys.argv[:1])
+    flags = ["-optimize", "--n-trials", "1", "-n", "200", "--seed", "1", "-f", "logs", "--eval-episodes", "2"]
+    zoo_module.main(["train", "--algo", "rkhs2", "--env", TOY, "-conf", str(config), *flags, "--no-optim-plots"])
+    (policy_kwargs,) = built
+    assert policy_kwargs["linear"] is False and policy_kwargs["bandwidth"] == 0.4  # the entry's, not sampled
+    assert policy_kwargs["sigma_init"] != 0.7  # sampled, over the entry's
+    assert set(policy_kwargs) == {"linear", "bandwidth", "sigma_init", "bandwidth_scale"}
+    assert zoo_module._ENTRY_POLICY_KWARGS == {}  # cleared once the study ends
+
+
 def test_sampled_parameters_build_a_model():
     study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
     for _ in range(5):
@@ -270,7 +302,7 @@ def test_register_and_usage_errors(capsys):
 
     zoo_module.register()
     assert rl_zoo3.ALGOS["rkhs_ac"] is RKHSActorCritic
-    assert rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER["rkhs_ac"] is sample_rkhs_ac_params
+    assert rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER["rkhs_ac"].__wrapped__ is sample_rkhs_ac_params
     assert rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER["rkhs_ac"] is convert_rkhs_ac_params
     for argv in (["bogus", "--algo", "rkhs_ac"], []):
         with pytest.raises(SystemExit) as exit_info:

@@ -61,10 +61,14 @@ class BaseKernelActorCritic(KernelPersistence, BaseAlgorithm):
     _collector: Any  # the learner's collector (an EpisodeCollector or a StepCollector), built by _build_parts
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
-        """Make the subclass's constructor from its :attr:`hyperparameters` (signature and docs)."""
+        """Make the subclass's constructor from its :attr:`hyperparameters` (signature and docs).
+
+        A subclass that defines its own ``__init__`` keeps it (as with any SB3 algorithm); it passes
+        the learner's arguments on to ``super().__init__``.
+        """
         super().__init_subclass__(**kwargs)
-        if not cls.hyperparameters:
-            return
+        if not cls.hyperparameters or "__init__" in cls.__dict__:
+            return  # nothing to build, or a subclass's own constructor (which passes the arguments on)
 
         def __init__(self: BaseKernelActorCritic, policy: Any, env: GymEnv | str | None, **kwargs: Any) -> None:
             self._construct(policy, env, kwargs)
@@ -86,7 +90,10 @@ class BaseKernelActorCritic(KernelPersistence, BaseAlgorithm):
         """Refuse unknown keyword arguments with a hint: another SB3 algorithm's argument says what
         plays its part here, another kernel learner's says which, and a policy option says it
         belongs in ``policy_kwargs``."""
-        accepted = set(inspect.signature(cls.__init__).parameters)
+        own = inspect.signature(cls.__init__).parameters
+        accepted = set(own)
+        if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in own.values()):  # a subclass's own **kwargs
+            accepted |= set(inspect.signature(cls).parameters)  # the learner's, which it passes on
         unknown = [name for name in kwargs if name not in accepted]
         if unknown:
             raise TypeError(
