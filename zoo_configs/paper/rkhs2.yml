@@ -65,6 +65,10 @@ rkhs/MountainCar-v0:
 # 63.1, 58.4, 64.8 (mean 62.90, median 63.81 = 89% of the DP optimum 71.7; undiscounted mean 354.1,
 # median 355.5 = 96% of 368.8): target (>= 60 discounted) PASS. 370-550 s per run. Median discounted curve: 26.7 at 52k,
 # 41.5 at 208k, 54.0 at 416k, 59.1 at 520k, 61.9 at 728k, 63.8 at 1M (still rising slowly).
+# Seeds 0-9 (python benchmarks/paper_targets.py --envs pendulum --seeds 10 --results
+# benchmarks/results/paper_targets10; 50 episodes every 50k steps): final discounted 64.3, 58.2, 57.7,
+# 63.1, 63.5, 62.8, 64.2, 60.2, 64.3, 58.9 (IQM 62.13; undiscounted IQM 352.56, worst 345.96): 7 of 10
+# seeds at 60, so the target (IQM and 8 of 10) FAILs; seeds 1, 2 and 9 stay on a first plateau near 58.
 # Single-seed probes (seed 0, 10 evaluation episodes): the default tolerance (1e-4, 14-16 centres
 # used) with ESS floor 0.3 peaked at 52.0 at 400k and fell to 31.2; tolerance 0 with floor 0.6
 # reached 58.6, floor 0.45 64.6; σ decay 0.985 plateaued at 52.2, 0.98 at 45.
