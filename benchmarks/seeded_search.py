@@ -1,0 +1,213 @@
+"""An Optuna search of a zoo entry in which every trial is scored on several fixed seeds.
+
+rl-zoo's ``-optimize`` (``python -m sb3_rkhs.zoo train ... -optimize``) scores a trial by one
+unseeded run. On a task whose runs differ more between seeds than between nearby settings
+(rkhs/MountainCar-v0: at one setting, final returns from 12.9 to 19.5 over ten seeds), that score
+ranks trials by their luck. Here a trial trains the entry, with the sampled values in place of the
+entry's, on each of ``--seeds`` (fixed seeds, by default 100-103, apart from the seeds 0-9 that the
+tables use, so that a setting chosen here is then measured on seeds it was not chosen on) and is
+scored by the mean final return (the deterministic policy on ``--eval-episodes`` episodes, the
+sweep's shared evaluation episodes). After each seed the trial reports its running mean, and the
+median pruner stops a trial whose running mean, from its second seed on, is below the median of
+earlier trials at the same seed.
+
+The space is local, centred on the ``rkhs2`` MountainCar entry (``--space local``): bandwidth scale
+0.6-1.8, σ₀ 1-3 action half-ranges, σ decay per iteration 0.95-0.997, 10-40 episodes per batch,
+50-200 centres, the importance or the plain line search, ESS floors 0.2-0.6 and γ in {0.98,
+0.99, 0.995}. The entry itself is the study's first trial, so its score on the same seeds is the
+bar. ``--space zoo`` uses the zoo's own sampler (:data:`sb3_rkhs.hyperparams.SAMPLERS`), the wide
+space of ``-optimize``; the entry's ``policy_kwargs`` are kept and extended by the sampled ones.
+
+Every finished trial is appended to ``RESULTS/trials.jsonl`` (its values, per-seed returns and
+training seconds), and the study lives in ``RESULTS/study.db``, so a second process started with
+the same ``--results`` shares the study (one process per core) and a rerun resumes it.
+
+    python benchmarks/seeded_search.py --algo rkhs2 --env rkhs/MountainCar-v0 --n-trials 20 \\
+        --results benchmarks/results/mountaincar_zoo_search/seeded
+    python benchmarks/seeded_search.py ... --report   # the best trials so far
+"""
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import optuna
+
+from sb3_rkhs.experiments.configs import _as_kwargs, default_config_dir, resolve_config
+from sb3_rkhs.experiments.grid import Job
+from sb3_rkhs.experiments.runner import execute
+from sb3_rkhs.hyperparams import SAMPLERS
+
+#: the local space's choices (see the module docstring)
+LOCAL_N_EPISODES = [10, 15, 20, 30, 40]
+LOCAL_CENTRES = [50, 100, 200]
+LOCAL_GAMMAS = [0.98, 0.99, 0.995]
+
+
+def sample_local(trial: optuna.Trial) -> dict[str, Any]:
+    """The local space around the rkhs2 MountainCar entry, as constructor keyword arguments.
+
+    :param trial: the Optuna trial
+    """
+    return {
+        "policy_kwargs": {
+            "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.6, 1.8, log=True),
+            "sigma_init": trial.suggest_float("sigma_init", 1.0, 3.0, log=True),
+        },
+        "sigma_decay": 1.0 - trial.suggest_float("one_minus_sigma_decay", 0.003, 0.05, log=True),
+        "n_episodes": trial.suggest_categorical("n_episodes", LOCAL_N_EPISODES),
+        "max_centres": trial.suggest_categorical("max_centres", LOCAL_CENTRES),
+        "step_size": trial.suggest_categorical("step_size", ["importance", "line_search"]),
+        "min_ess_fraction": trial.suggest_float("min_ess_fraction", 0.2, 0.6),
+        "gamma": trial.suggest_categorical("gamma", LOCAL_GAMMAS),
+    }
+
+
+def entry_as_local_params(entry: dict[str, Any]) -> dict[str, Any]:
+    """The local space's raw values that reproduce ``entry`` (for enqueueing it as the first trial).
+
+    :param entry: the zoo entry's hyperparameters (``policy_kwargs`` a dict or a ``dict(...)`` string)
+    :raises ValueError: if the entry lies outside the local space's categorical choices
+    """
+    policy_kwargs = _as_kwargs(entry.get("policy_kwargs") or {})
+    params = {
+        "bandwidth_scale": float(policy_kwargs.get("bandwidth_scale", 1.0)),
+        "sigma_init": float(policy_kwargs["sigma_init"]),
+        "one_minus_sigma_decay": 1.0 - float(entry["sigma_decay"]),
+        "n_episodes": int(entry["n_episodes"]),
+        "max_centres": int(entry["max_centres"]),
+        "step_size": str(entry["step_size"]),
+        "min_ess_fraction": float(entry["min_ess_fraction"]),
+        "gamma": float(entry.get("gamma", 0.99)),
+    }
+    for name, choices in (("n_episodes", LOCAL_N_EPISODES), ("max_centres", LOCAL_CENTRES), ("gamma", LOCAL_GAMMAS)):
+        if params[name] not in choices:
+            raise ValueError(f"the entry's {name}={params[name]} is not among the local space's choices {choices}")
+    return params
+
+
+def with_sampled(entry: dict[str, Any], sampled: dict[str, Any]) -> dict[str, Any]:
+    """The entry with the sampled values in place of its own; sampled ``policy_kwargs`` extend the entry's.
+
+    :param entry: the zoo entry's hyperparameters
+    :param sampled: constructor keyword arguments from a sampler
+    """
+    hyperparams = {**entry, **{key: value for key, value in sampled.items() if key != "policy_kwargs"}}
+    if "policy_kwargs" in sampled:
+        hyperparams["policy_kwargs"] = {**_as_kwargs(entry.get("policy_kwargs") or {}), **sampled["policy_kwargs"]}
+    return hyperparams
+
+
+def objective(args: argparse.Namespace, entry: dict[str, Any], source: str, log: Path) -> Any:
+    """The trial's objective: the mean final return over ``args.seeds``, pruned after each seed."""
+
+    def score(trial: optuna.Trial) -> float:
+        if args.space == "local":
+            sampled = sample_local(trial)
+        else:
+            sampled = SAMPLERS[args.algo][0](trial, 1, 1, {})
+        hyperparams = with_sampled(entry, sampled)
+        returns: list[float] = []
+        seconds: list[float] = []
+        for k, seed in enumerate(args.seeds):
+            job = Job(
+                args.algo, args.env, seed, hyperparams, source, int(hyperparams["n_timesteps"]), args.eval_episodes
+            )
+            result = execute(job)
+            if result.state != "done" or result.final_return is None:
+                raise RuntimeError(f"trial {trial.number}, seed {seed} failed: {result.error}\n{result.traceback}")
+            returns.append(result.final_return)
+            seconds.append(float(result.train_seconds or 0.0))
+            trial.set_user_attr("returns", returns)
+            trial.report(sum(returns) / len(returns), k)
+            if k + 1 < len(args.seeds) and trial.should_prune():
+                _append(log, trial.number, "pruned", trial.params, args.seeds, returns, seconds)
+                raise optuna.TrialPruned()
+        _append(log, trial.number, "complete", trial.params, args.seeds, returns, seconds)
+        return sum(returns) / len(returns)
+
+    return score
+
+
+def _append(
+    log: Path, number: int, state: str, params: dict[str, Any], seeds: list[int], returns: list[float], seconds: list[float]
+) -> None:
+    """Append one trial's record to the JSON-lines log."""
+    record = {
+        "trial": number,
+        "state": state,
+        "params": params,
+        "seeds": seeds[: len(returns)],
+        "returns": returns,
+        "mean": sum(returns) / len(returns),
+        "train_seconds": seconds,
+        "finished": time.time(),
+    }
+    with log.open("a") as handle:
+        handle.write(json.dumps(record) + "\n")
+
+
+def report(log: Path, top: int) -> None:
+    """Print the best complete trials of the log, best first, and a count of the rest."""
+    records = [json.loads(line) for line in log.read_text().splitlines() if line.strip()] if log.exists() else []
+    complete = sorted((r for r in records if r["state"] == "complete"), key=lambda r: -r["mean"])
+    print(f"{len(records)} trials logged: {len(complete)} complete, {len(records) - len(complete)} pruned")
+    for record in complete[:top]:
+        returns = ", ".join(f"{x:.2f}" for x in record["returns"])
+        params = ", ".join(
+            f"{key}={value:.4g}" if isinstance(value, float) else f"{key}={value}"
+            for key, value in record["params"].items()
+        )
+        print(f"  trial {record['trial']}: mean {record['mean']:.2f} ({returns}) | {params}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algo", default="rkhs2")
+    parser.add_argument("--env", default="rkhs/MountainCar-v0")
+    parser.add_argument("--set", default="zoo", help="the config set of the entry (default zoo)")
+    parser.add_argument("--space", choices=["local", "zoo"], default="local")
+    parser.add_argument("--seeds", type=lambda s: [int(x) for x in s.split(",")], default=[100, 101, 102, 103])
+    parser.add_argument("--n-trials", type=int, default=20, help="trials this process runs")
+    parser.add_argument("--timesteps", type=int, default=None, help="env steps per run (default: the entry's)")
+    parser.add_argument("--eval-episodes", type=int, default=1000)
+    parser.add_argument("--n-startup-trials", type=int, default=8)
+    parser.add_argument("--sampler-seed", type=int, default=None)
+    parser.add_argument("--results", type=Path, required=True)
+    parser.add_argument("--report", action="store_true", help="print the best trials and exit")
+    parser.add_argument("--top", type=int, default=8)
+    args = parser.parse_args()
+    if args.n_trials < 1 or not args.seeds or args.eval_episodes < 1:
+        raise ValueError("--n-trials, --seeds and --eval-episodes must be positive")
+    args.results.mkdir(parents=True, exist_ok=True)
+    log = args.results / "trials.jsonl"
+    if args.report:
+        report(log, args.top)
+        return
+    config = resolve_config(args.algo, args.env, default_config_dir(), args.timesteps, config_set=args.set)
+    entry = config.hyperparams
+    if not math.isfinite(float(entry["n_timesteps"])):
+        raise ValueError("the entry has no finite n_timesteps")
+    storage = optuna.storages.RDBStorage(
+        f"sqlite:///{args.results / 'study.db'}", engine_kwargs={"connect_args": {"timeout": 60}}
+    )
+    study = optuna.create_study(
+        study_name="seeded",
+        storage=storage,
+        load_if_exists=True,
+        direction="maximize",
+        sampler=optuna.samplers.TPESampler(n_startup_trials=args.n_startup_trials, seed=args.sampler_seed),
+        pruner=optuna.pruners.MedianPruner(n_startup_trials=args.n_startup_trials, n_warmup_steps=1),
+    )
+    if args.space == "local" and not study.trials:
+        study.enqueue_trial(entry_as_local_params(entry))
+    print(f"{args.algo} on {args.env} ({config.source}); seeds {args.seeds}; {args.eval_episodes} evaluation episodes")
+    study.optimize(objective(args, entry, config.source, log), n_trials=args.n_trials)
+    report(log, args.top)
+
+
+if __name__ == "__main__":
+    main()
