@@ -28,6 +28,7 @@ the same ``--results`` shares the study (one process per core) and a rerun resum
 """
 
 import argparse
+import inspect
 import json
 import math
 import time
@@ -36,7 +37,7 @@ from typing import Any
 
 import optuna
 
-from sb3_rkhs.experiments.configs import _as_kwargs, default_config_dir, resolve_config
+from sb3_rkhs.experiments.configs import _as_kwargs, algorithm_class, default_config_dir, resolve_config
 from sb3_rkhs.experiments.grid import Job
 from sb3_rkhs.experiments.runner import execute
 from sb3_rkhs.hyperparams import SAMPLERS
@@ -66,10 +67,11 @@ def sample_local(trial: optuna.Trial) -> dict[str, Any]:
     }
 
 
-def entry_as_local_params(entry: dict[str, Any]) -> dict[str, Any]:
+def entry_as_local_params(entry: dict[str, Any], algo: str) -> dict[str, Any]:
     """The local space's raw values that reproduce ``entry`` (for enqueueing it as the first trial).
 
     :param entry: the zoo entry's hyperparameters (``policy_kwargs`` a dict or a ``dict(...)`` string)
+    :param algo: the algorithm key, whose constructor's defaults stand for what the entry leaves out
     :raises ValueError: if the entry lies outside the local space's categorical choices
     """
     policy_kwargs = _as_kwargs(entry.get("policy_kwargs") or {})
@@ -81,7 +83,7 @@ def entry_as_local_params(entry: dict[str, Any]) -> dict[str, Any]:
         "max_centres": int(entry["max_centres"]),
         "step_size": str(entry["step_size"]),
         "min_ess_fraction": float(entry["min_ess_fraction"]),
-        "gamma": float(entry.get("gamma", 0.99)),
+        "gamma": float(entry.get("gamma", inspect.signature(algorithm_class(algo)).parameters["gamma"].default)),
     }
     for name, choices in (("n_episodes", LOCAL_N_EPISODES), ("max_centres", LOCAL_CENTRES), ("gamma", LOCAL_GAMMAS)):
         if params[name] not in choices:
@@ -203,7 +205,7 @@ def main() -> None:
         pruner=optuna.pruners.MedianPruner(n_startup_trials=args.n_startup_trials, n_warmup_steps=1),
     )
     if args.space == "local" and not study.trials:
-        study.enqueue_trial(entry_as_local_params(entry))
+        study.enqueue_trial(entry_as_local_params(entry, args.algo))
     print(f"{args.algo} on {args.env} ({config.source}); seeds {args.seeds}; {args.eval_episodes} evaluation episodes")
     study.optimize(objective(args, entry, config.source, log), n_trials=args.n_trials)
     report(log, args.top)

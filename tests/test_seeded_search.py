@@ -1,0 +1,65 @@
+"""The seeded Optuna search's plumbing: the entry as the first trial, sampled values merged into the entry."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import optuna
+import pytest
+
+from sb3_rkhs.experiments.configs import default_config_dir, parse_python_kwargs, resolve_config
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+MOUNTAINCAR = "rkhs/MountainCar-v0"
+
+
+@pytest.fixture(scope="module")
+def search():
+    spec = importlib.util.spec_from_file_location("seeded_search", BENCHMARKS / "seeded_search.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture()
+def entry():
+    return resolve_config("rkhs2", MOUNTAINCAR, default_config_dir()).hyperparams
+
+
+def test_the_enqueued_first_trial_is_the_entry_itself(search, entry):
+    params = search.entry_as_local_params(entry, "rkhs2")
+    merged = search.with_sampled(entry, search.sample_local(optuna.trial.FixedTrial(params)))
+    expected_policy_kwargs = parse_python_kwargs(entry["policy_kwargs"])
+    assert merged["policy_kwargs"] == {**expected_policy_kwargs, "bandwidth_scale": 1.0}
+    for key in ("n_episodes", "max_centres", "step_size", "min_ess_fraction", "n_timesteps"):
+        assert merged[key] == entry[key], key
+    assert "gamma" not in entry and merged["gamma"] == 0.99  # PaperRKHSActorCritic's default
+    assert merged["sigma_decay"] == pytest.approx(entry["sigma_decay"], abs=1e-12)
+    # what the search does not sample stays as the entry has it
+    assert merged["bootstrap_truncated"] is entry["bootstrap_truncated"] is False
+    assert merged["tolerance"] == entry["tolerance"]
+
+
+def test_sampled_policy_options_extend_the_entry_s(search, entry):
+    merged = search.with_sampled(entry, {"policy_kwargs": {"sigma_init": 1.5}, "n_episodes": 40})
+    assert merged["policy_kwargs"] == {"sigma_init": 1.5, "bandwidth": "range", "linear": False}
+    assert merged["n_episodes"] == 40
+    assert entry["n_episodes"] == 20  # the entry itself is not changed
+
+
+def test_an_entry_outside_the_local_choices_is_refused(search, entry):
+    with pytest.raises(ValueError, match="n_episodes=25"):
+        search.entry_as_local_params({**entry, "n_episodes": 25}, "rkhs2")
+
+
+def test_the_report_ranks_complete_trials(search, tmp_path, capsys):
+    log = tmp_path / "trials.jsonl"
+    for number, state, returns in ((0, "complete", [10.0, 12.0]), (1, "pruned", [1.0]), (2, "complete", [15.0, 17.0])):
+        search._append(log, number, state, {"n_episodes": 20}, [100, 101], returns, [1.0] * len(returns))
+    search.report(log, top=5)
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == "3 trials logged: 2 complete, 1 pruned"
+    assert lines[1].startswith("  trial 2: mean 16.00 (15.00, 17.00)")
+    assert lines[2].startswith("  trial 0: mean 11.00")
+    assert json.loads(log.read_text().splitlines()[1])["seeds"] == [100]
