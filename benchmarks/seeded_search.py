@@ -107,10 +107,7 @@ def objective(args: argparse.Namespace, entry: dict[str, Any], source: str, log:
     """The trial's objective: the mean final return over ``args.seeds``, pruned after each seed."""
 
     def score(trial: optuna.Trial) -> float:
-        if args.space == "local":
-            sampled = sample_local(trial)
-        else:
-            sampled = SAMPLERS[args.algo][0](trial, 1, 1, {})
+        sampled = sample_local(trial) if args.space == "local" else SAMPLERS[args.algo][0](trial, 1, 1, {})
         hyperparams = with_sampled(entry, sampled)
         returns: list[float] = []
         seconds: list[float] = []
@@ -135,7 +132,13 @@ def objective(args: argparse.Namespace, entry: dict[str, Any], source: str, log:
 
 
 def _append(
-    log: Path, number: int, state: str, params: dict[str, Any], seeds: list[int], returns: list[float], seconds: list[float]
+    log: Path,
+    number: int,
+    state: str,
+    params: dict[str, Any],
+    seeds: list[int],
+    returns: list[float],
+    seconds: list[float],
 ) -> None:
     """Append one trial's record to the JSON-lines log."""
     record = {
