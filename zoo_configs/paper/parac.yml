@@ -55,7 +55,7 @@ rkhs/PendulumSwingup-v0:
   n_episodes: 10
   step_size: importance
   min_ess_fraction: 0.45
-  sigma_decay: 0.99
+  sigma_decay: 0.995
   n_step_candidates: 50
   policy_kwargs: "dict(n_centres=100, sigma_init=1.0, kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 

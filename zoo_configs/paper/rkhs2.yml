@@ -60,15 +60,18 @@ rkhs/MountainCar-v0:
   # sigma_init 2.0: 2 half-ranges, clipped by the env: near bang-bang exploration (0.5 and 1.0 stalled at 3% and 70%)
   policy_kwargs: "dict(sigma_init=2.0, bandwidth='range', linear=False)"
 
-# PendulumSwingup, seeds 0-4, 1M env steps, deterministic evaluation on 50 episodes every 52k steps
-# (python benchmarks/zoo_targets.py --envs pendulum --seeds 5): final discounted returns 64.3, 63.8,
-# 63.1, 58.4, 64.8 (mean 62.90, median 63.81 = 89% of the DP optimum 71.7; undiscounted mean 354.1,
-# median 355.5 = 96% of 368.8): target (>= 60 discounted) PASS. 370-550 s per run. Median discounted curve: 26.7 at 52k,
-# 41.5 at 208k, 54.0 at 416k, 59.1 at 520k, 61.9 at 728k, 63.8 at 1M (still rising slowly).
-# Seeds 0-9 (python benchmarks/paper_targets.py --envs pendulum --seeds 10 --results
-# benchmarks/results/paper_targets10; 50 episodes every 50k steps): final discounted 64.3, 58.2, 57.7,
-# 63.1, 63.5, 62.8, 64.2, 60.2, 64.3, 58.9 (IQM 62.13; undiscounted IQM 352.56, worst 345.96): 7 of 10
-# seeds at 60, so the target (IQM and 8 of 10) FAILs; seeds 1, 2 and 9 stay on a first plateau near 58.
+# PendulumSwingup, seeds 0-9, 1M env steps, deterministic evaluation on 50 episodes every 50k steps
+# (python benchmarks/paper_targets.py --envs pendulum --seeds 10 --workers 1 --results
+# benchmarks/results/paper_targets10): final discounted returns 65.3, 67.2, 67.0, 65.7, 65.8, 66.0,
+# 67.6, 65.5, 69.9, 67.9 (IQM 66.55 = 93% of the DP optimum 71.7; undiscounted IQM 360.68 [359.40,
+# 362.36], worst 358.89 = 97% of 368.8): 10 of 10 seeds at 60, target (IQM and 8 of 10) PASS.
+# 650-840 s of training per run, two runs at a time. Median discounted curve: 36.0 at 104k, 44.3 at
+# 208k, 56.3 at 312k, 63.1 at 416k, 64.6 at 728k, 66.5 at 1M.
+# σ decay 0.995 per iteration (10 episodes of 400 steps): with 0.99, σ was down to 0.37 half-ranges
+# at 400k steps, and 3 of 10 seeds (final discounted 64.3, 58.2, 57.7, 63.1, 63.5, 62.8, 64.2, 60.2,
+# 64.3, 58.9; IQM 62.13, 7 of 10: FAIL) stayed on a first plateau near 58, with a policy that takes
+# extra swings from some start states; with 0.995, σ is still 0.61 there. Those runs:
+# benchmarks/results/paper_targets10/sigma_decay_0.99/.
 # Single-seed probes (seed 0, 10 evaluation episodes): the default tolerance (1e-4, 14-16 centres
 # used) with ESS floor 0.3 peaked at 52.0 at 400k and fell to 31.2; tolerance 0 with floor 0.6
 # reached 58.6, floor 0.45 64.6; σ decay 0.985 plateaued at 52.2, 0.98 at 45.
@@ -82,7 +85,7 @@ rkhs/PendulumSwingup-v0:
   n_episodes: 10
   step_size: 'importance'
   min_ess_fraction: 0.45
-  sigma_decay: 0.99  # 0.985 plateaued at 52 discounted on seed 0; 0.98 at 45
+  sigma_decay: 0.995  # 0.99 left 3 of 10 seeds on a plateau near 58 discounted; 0.985 and 0.98 lower still
   tolerance: 0.0    # use all 100 centres (the default tolerance 1e-4 kept only 14-16)
   # sigma_init 1.0: one half-range (3 N m)
   policy_kwargs: "dict(sigma_init=1.0, bandwidth='range', linear=False)"
