@@ -44,10 +44,11 @@ rkhs/MountainCar-v0:
   n_step_candidates: 50
   policy_kwargs: "dict(n_centres=50, sigma_init=2.0, kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
-# rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/nat): seeds 0-2; 100k env steps,
-# deterministic evaluation on 20 episodes every 10k steps: final returns 223.58, 222.22, 234.17
-# (mean 226.66, median 223.58 = 61% of the DP optimum 368.8; discounted 42.29). Median curve: 34.1
-# at 12k, 159.1 at 36k, 180.4 at 48k, 205.5 at 72k, 213.4 at 84k, 223.6 at 100k.
+# rkhs/PendulumSwingup-v0 measured (benchmarks/results/paper_sweep_swingup/pendulum/nat-paper):
+# seeds 0-2; 100k env steps, deterministic evaluation on 20 episodes every 10k steps: final returns
+# 220.49, 217.26, 217.82 (mean 218.52, median 217.82 = 59% of the DP optimum 368.8; discounted
+# 40.96). Median curve: 44.5 at 12k, 156.9 at 36k, 173.7 at 48k, 200.2 at 72k, 208.2 at 84k, 217.8
+# at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_timesteps: 1000000

@@ -44,10 +44,11 @@ rkhs/MountainCar-v0:
   n_step_candidates: 50
   policy_kwargs: "dict(n_centres=50, sigma_init=2.0, kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
-# rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/para): seeds 0-2; 100k env steps,
-# deterministic evaluation on 20 episodes every 10k steps: final returns 192.49, 186.71, 206.08
-# (mean 195.09, median 192.49 = 52% of the DP optimum 368.8; discounted 29.45). Median curve: 67.2
-# at 12k, 143.1 at 36k, 160.4 at 48k, 185.3 at 72k, 183.1 at 84k, 192.5 at 100k.
+# rkhs/PendulumSwingup-v0 measured (benchmarks/results/paper_sweep_swingup/pendulum/para-paper):
+# seeds 0-2; 100k env steps, deterministic evaluation on 20 episodes every 10k steps: final returns
+# 211.17, 184.92, 205.13 (mean 200.41, median 205.13 = 56% of the DP optimum 368.8; discounted
+# 32.18). Median curve: 72.0 at 12k, 143.4 at 36k, 158.6 at 48k, 185.2 at 72k, 192.5 at 84k, 205.1
+# at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_timesteps: 1000000

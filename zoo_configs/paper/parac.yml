@@ -44,10 +44,11 @@ rkhs/MountainCar-v0:
   n_step_candidates: 50
   policy_kwargs: "dict(n_centres=50, sigma_init=2.0, kernel='rbf', bandwidth='range', bandwidth_scale=1.0)"
 
-# rkhs/PendulumSwingup-v0 measured (results/paper/pendulum/parac): seeds 0-2; 100k env steps,
-# deterministic evaluation on 20 episodes every 10k steps: final returns 196.64, 201.26, 215.25
-# (mean 204.38, median 201.26 = 55% of the DP optimum 368.8; discounted 33.18). Median curve: 91.3
-# at 12k, 145.4 at 36k, 157.3 at 48k, 185.2 at 72k, 196.6 at 84k, 201.3 at 100k.
+# rkhs/PendulumSwingup-v0 measured (benchmarks/results/paper_sweep_swingup/pendulum/parac-paper):
+# seeds 0-2; 100k env steps, deterministic evaluation on 20 episodes every 10k steps: final returns
+# 190.38, 212.75, 201.80 (mean 201.64, median 201.80 = 55% of the DP optimum 368.8; discounted
+# 36.19). Median curve: 80.7 at 12k, 152.8 at 36k, 161.7 at 48k, 188.1 at 72k, 198.8 at 84k, 201.8
+# at 100k.
 rkhs/PendulumSwingup-v0:
   policy: 'ParametricPolicy'
   n_timesteps: 1000000
