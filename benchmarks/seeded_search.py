@@ -40,7 +40,7 @@ import optuna
 from sb3_rkhs.experiments.configs import _as_kwargs, algorithm_class, default_config_dir, resolve_config
 from sb3_rkhs.experiments.grid import Job
 from sb3_rkhs.experiments.runner import execute
-from sb3_rkhs.hyperparams import SAMPLERS
+from sb3_rkhs.hyperparams import SAMPLERS, extending_entry_policy_kwargs
 
 #: the local space's choices (see the module docstring)
 LOCAL_N_EPISODES = [10, 15, 20, 30, 40]
@@ -97,10 +97,7 @@ def with_sampled(entry: dict[str, Any], sampled: dict[str, Any]) -> dict[str, An
     :param entry: the zoo entry's hyperparameters
     :param sampled: constructor keyword arguments from a sampler
     """
-    hyperparams = {**entry, **{key: value for key, value in sampled.items() if key != "policy_kwargs"}}
-    if "policy_kwargs" in sampled:
-        hyperparams["policy_kwargs"] = {**_as_kwargs(entry.get("policy_kwargs") or {}), **sampled["policy_kwargs"]}
-    return hyperparams
+    return {**entry, **extending_entry_policy_kwargs(sampled, _as_kwargs(entry.get("policy_kwargs") or {}))}
 
 
 def objective(args: argparse.Namespace, entry: dict[str, Any], source: str, log: Path) -> Any:

@@ -13,6 +13,21 @@ from typing import Any
 import optuna
 
 
+def extending_entry_policy_kwargs(sampled: dict[str, Any], entry_policy_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """``sampled`` with its ``policy_kwargs`` laid over the tuned entry's instead of replacing them.
+
+    A search tunes an entry: the entry's policy options that the space does not sample
+    (``linear=False``, a per-dimension ``bandwidth``) stay, and sampled keys win over the entry's.
+
+    :param sampled: constructor keyword arguments from a sampler
+    :param entry_policy_kwargs: the entry's ``policy_kwargs``
+    :return: ``sampled``, unchanged when it samples no ``policy_kwargs``
+    """
+    if "policy_kwargs" not in sampled:
+        return sampled
+    return {**sampled, "policy_kwargs": {**entry_policy_kwargs, **sampled["policy_kwargs"]}}
+
+
 def _sample_loop_params(trial: optuna.Trial, centres_name: str) -> dict[str, Any]:
     """The search space of the paper's Algorithm 1 loop, which every comparator shares: bandwidth
     scale, σ and its decay, episodes per iteration, the centre budget (suggested as

@@ -46,7 +46,7 @@ except ModuleNotFoundError as exc:  # the [zoo] extra is not installed
 
 from sb3_rkhs import ALGOS
 from sb3_rkhs.experiments.configs import default_config_dir
-from sb3_rkhs.hyperparams import SAMPLERS
+from sb3_rkhs.hyperparams import SAMPLERS, extending_entry_policy_kwargs
 
 COMMANDS = ("train", "enjoy", "record_video")
 
@@ -68,10 +68,7 @@ def keeping_entry_policy_kwargs(sampler: Callable[..., dict[str, Any]]) -> Calla
 
     @functools.wraps(sampler)
     def sample(*args: Any, **kwargs: Any) -> dict[str, Any]:
-        sampled = sampler(*args, **kwargs)
-        if "policy_kwargs" in sampled and _ENTRY_POLICY_KWARGS:
-            sampled = {**sampled, "policy_kwargs": {**_ENTRY_POLICY_KWARGS, **sampled["policy_kwargs"]}}
-        return sampled
+        return extending_entry_policy_kwargs(sampler(*args, **kwargs), _ENTRY_POLICY_KWARGS)
 
     return sample
 
