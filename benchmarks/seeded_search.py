@@ -21,6 +21,9 @@ space of ``-optimize``; the entry's ``policy_kwargs`` are kept and extended by t
 Every finished trial is appended to ``RESULTS/trials.jsonl`` (its values, per-seed returns and
 training seconds), and the study lives in ``RESULTS/study.db``, so a second process started with
 the same ``--results`` shares the study (one process per core) and a rerun resumes it.
+``--warm-start OTHER`` enqueues, after the entry, the best ``--warm-start-top`` complete trials of
+another search's folder: a search on more seeds can so re-rank the best settings of a cheaper one
+before it samples its own.
 
     python benchmarks/seeded_search.py --algo rkhs2 --env rkhs/MountainCar-v0 --n-trials 20 \\
         --results benchmarks/results/mountaincar_zoo_search/seeded
@@ -152,10 +155,30 @@ def _append(
         handle.write(json.dumps(record) + "\n")
 
 
+def read_log(log: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Every record of a trials log, and its complete trials best first (both empty without a log)."""
+    records = [json.loads(line) for line in log.read_text().splitlines() if line.strip()] if log.exists() else []
+    return records, sorted((r for r in records if r["state"] == "complete"), key=lambda r: -r["mean"])
+
+
+def first_trials(entry: dict[str, Any], algo: str, warm_start: Path | None, top: int) -> list[dict[str, Any]]:
+    """The local space's trials a new study starts with: the entry, then another search's best.
+
+    :param entry: the zoo entry's hyperparameters
+    :param algo: the algorithm key
+    :param warm_start: another search's results folder, or ``None`` for the entry alone
+    :param top: how many of its best complete trials to take (the entry's own trial is not repeated)
+    """
+    first = entry_as_local_params(entry, algo)
+    if warm_start is None:
+        return [first]
+    best = [record["params"] for record in read_log(warm_start / "trials.jsonl")[1] if record["params"] != first]
+    return [first, *best[:top]]
+
+
 def report(log: Path, top: int) -> None:
     """Print the best complete trials of the log, best first, and a count of the rest."""
-    records = [json.loads(line) for line in log.read_text().splitlines() if line.strip()] if log.exists() else []
-    complete = sorted((r for r in records if r["state"] == "complete"), key=lambda r: -r["mean"])
+    records, complete = read_log(log)
     print(f"{len(records)} trials logged: {len(complete)} complete, {len(records) - len(complete)} pruned")
     for record in complete[:top]:
         returns = ", ".join(f"{x:.2f}" for x in record["returns"])
@@ -179,11 +202,22 @@ def main() -> None:
     parser.add_argument("--n-startup-trials", type=int, default=8)
     parser.add_argument("--sampler-seed", type=int, default=None)
     parser.add_argument("--results", type=Path, required=True)
+    parser.add_argument(
+        "--warm-start",
+        type=Path,
+        default=None,
+        help="another search's results folder: its --warm-start-top best complete trials are enqueued after the entry",
+    )
+    parser.add_argument("--warm-start-top", type=int, default=4)
     parser.add_argument("--report", action="store_true", help="print the best trials and exit")
     parser.add_argument("--top", type=int, default=8)
     args = parser.parse_args()
-    if args.n_trials < 1 or not args.seeds or args.eval_episodes < 1:
-        raise ValueError("--n-trials, --seeds and --eval-episodes must be positive")
+    if args.n_trials < 1 or not args.seeds or args.eval_episodes < 1 or args.warm_start_top < 1:
+        raise ValueError("--n-trials, --seeds, --eval-episodes and --warm-start-top must be positive")
+    if args.warm_start is not None and args.space != "local":
+        raise ValueError("--warm-start enqueues trials of the local space; it needs --space local")
+    if args.warm_start is not None and not (args.warm_start / "trials.jsonl").exists():
+        raise ValueError(f"--warm-start {args.warm_start} has no trials.jsonl")
     args.results.mkdir(parents=True, exist_ok=True)
     log = args.results / "trials.jsonl"
     if args.report:
@@ -205,7 +239,8 @@ def main() -> None:
         pruner=optuna.pruners.MedianPruner(n_startup_trials=args.n_startup_trials, n_warmup_steps=1),
     )
     if args.space == "local" and not study.trials:
-        study.enqueue_trial(entry_as_local_params(entry, args.algo))
+        for params in first_trials(entry, args.algo, args.warm_start, args.warm_start_top):
+            study.enqueue_trial(params)
     print(f"{args.algo} on {args.env} ({config.source}); seeds {args.seeds}; {args.eval_episodes} evaluation episodes")
     study.optimize(objective(args, entry, config.source, log), n_trials=args.n_trials)
     report(log, args.top)

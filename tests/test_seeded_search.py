@@ -63,3 +63,26 @@ def test_the_report_ranks_complete_trials(search, tmp_path, capsys):
     assert lines[1].startswith("  trial 2: mean 16.00 (15.00, 17.00)")
     assert lines[2].startswith("  trial 0: mean 11.00")
     assert json.loads(log.read_text().splitlines()[1])["seeds"] == [100]
+
+
+def test_a_warm_start_enqueues_the_entry_then_the_other_search_s_best(search, entry, tmp_path):
+    first = search.entry_as_local_params(entry, "rkhs2")
+    other = {**first, "max_centres": 50, "n_episodes": 40}
+    runner_up = {**first, "sigma_init": 2.5}
+    log = tmp_path / "trials.jsonl"
+    for number, state, params, returns in (
+        (0, "complete", first, [18.0, 18.0]),  # the entry's own trial: not enqueued twice
+        (1, "complete", runner_up, [17.0, 17.5]),
+        (2, "pruned", {**first, "gamma": 0.98}, [3.0]),
+        (3, "complete", other, [19.0, 19.5]),
+        (4, "complete", {**first, "sigma_init": 1.2}, [10.0, 11.0]),
+    ):
+        search._append(log, number, state, params, [100, 101], returns, [1.0] * len(returns))
+    assert search.first_trials(entry, "rkhs2", None, 4) == [first]
+    assert search.first_trials(entry, "rkhs2", tmp_path, 2) == [first, other, runner_up]
+    study = optuna.create_study(direction="maximize")
+    for params in search.first_trials(entry, "rkhs2", tmp_path, 2):
+        study.enqueue_trial(params)
+    sampled = [search.sample_local(study.ask()) for _ in range(3)]
+    assert [s["max_centres"] for s in sampled] == [entry["max_centres"], 50, entry["max_centres"]]
+    assert sampled[2]["policy_kwargs"]["sigma_init"] == 2.5
