@@ -1,10 +1,10 @@
-rkhs/Toy-v0:
-  n_timesteps: 10000
+MountainCarContinuous-v0:
+  n_timesteps: 50000
   policy: 'RKHSPolicy'
   gamma: 0.995
   sigma_lr: 0.05
-MountainCarContinuous-v0:
-  n_timesteps: 50000
+rkhs/Toy-v0:
+  n_timesteps: 10000
   policy: 'RKHSPolicy'
   gamma: 0.995
   sigma_lr: 0.05

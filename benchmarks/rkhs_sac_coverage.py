@@ -1,0 +1,113 @@
+"""Where a trained RKHSSAC actor's kernel part acts: its dictionary's reach on the states it visits.
+
+RKHSSAC takes its kernel's bandwidth and its linear part's standardisation once, when training
+starts, and fills its dictionary from the first replay states; the mean is
+μ(s) = Σ_i κ(c_i, s) α_i + Wᵀ f(s). If the trained policy visits states far from every centre, the
+kernel part is near 0 there and μ is its linear part alone, on features clipped at ±5 of the
+first states' standard deviations. For each saved model, over deterministic episodes of its env,
+this prints:
+
+- the largest kernel value from each visited state to the dictionary, max_i κ(c_i, s) (quantiles;
+  1 on a centre, near 0 far from all of them), and the same for the centres' own states;
+- the root-mean-square of the kernel part and of the linear part of μ on the visited states;
+- the share of visited states whose standardised feature is clipped, for each state dimension
+  where it exceeds 1%, and the ratio of the visited states' standard deviation to the one the
+  statistics were taken with.
+
+    python benchmarks/log_run.py --env HalfCheetah-v5 --algo rkhs_sac --set defaults --seed 2 --out logs/hc2
+    python benchmarks/rkhs_sac_coverage.py --env HalfCheetah-v5 logs/hc2/model.zip
+"""
+
+import argparse
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import sb3_rkhs  # noqa: F401  (registers the envs)
+from sb3_rkhs import RKHSSAC
+from sb3_rkhs.rkhs_sac.policies import CLIP_OBSERVATIONS
+
+#: quantiles of the largest kernel value that are printed
+QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
+
+
+def visited_states(model: RKHSSAC, env_id: str, episodes: int, first_seed: int) -> tuple[np.ndarray, list[float]]:
+    """(N, d) the states in which the deterministic policy acts over ``episodes`` episodes, and their returns.
+
+    :param model: a trained RKHSSAC
+    :param env_id: its Gymnasium id
+    :param episodes: the number of episodes (episode i reset with seed ``first_seed + i``)
+    :param first_seed: the first episode's seed
+    """
+    env = gym.make(env_id)
+    states, returns = [], []
+    for i in range(episodes):
+        obs, _ = env.reset(seed=first_seed + i)
+        done, total = False, 0.0
+        while not done:
+            states.append(obs)
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total += float(reward)
+            done = terminated or truncated
+        returns.append(total)
+    env.close()
+    return np.asarray(states, dtype=np.float64), returns
+
+
+def rms(values: np.ndarray) -> float:
+    """The root-mean-square of ``values``."""
+    return float(np.sqrt(np.mean(np.square(values))))
+
+
+def quantile_text(values: np.ndarray) -> str:
+    """The :data:`QUANTILES` of ``values``, formatted."""
+    return ", ".join(f"q{int(100 * q)} {v:.3g}" for q, v in zip(QUANTILES, np.quantile(values, QUANTILES), strict=True))
+
+
+def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
+    """Print the coverage figures of one saved model."""
+    model = RKHSSAC.load(path, device="cpu")
+    actor = model.actor
+    if not actor.initialized or actor.n_centres == 0:
+        raise ValueError(f"{path}: the actor has no dictionary yet (train it past learning_starts first)")
+    states, returns = visited_states(model, env_id, episodes, first_seed)
+    centres = actor.centres_array()
+    gram = actor.gram(states)
+    nearest = gram.max(axis=1)
+    centre_gram = actor.gram(centres)
+    np.fill_diagonal(centre_gram, 0.0)  # each centre's nearest other centre
+    kernel_part = gram @ actor.coefficients()
+    weights = actor.linear_weights.detach().numpy()
+    linear_part = actor.linear_features(states) @ weights if actor.linear else np.zeros_like(kernel_part)
+    mean, std = actor.feature_mean.detach().numpy(), actor.feature_std.detach().numpy()
+    clipped = np.mean(np.abs((states - mean) / std) > CLIP_OBSERVATIONS, axis=0)
+    spread = states.std(axis=0) / std
+    print(f"{path}: {episodes} deterministic episodes of {env_id}, {len(states)} states, return {np.mean(returns):.1f}")
+    print(f"  dictionary: {actor.n_centres} centres of {actor.max_centres}")
+    print(f"  max_i k(c_i, s) on visited states: {quantile_text(nearest)}")
+    print(f"  max_j k(c_i, c_j), each centre's nearest other centre: {quantile_text(centre_gram.max(axis=1))}")
+    print(f"  share of visited states with max_i k(c_i, s) < 0.01: {np.mean(nearest < 0.01):.3f}")
+    print(f"  RMS of mu's kernel part {rms(kernel_part):.3f}, of its linear part {rms(linear_part):.3f} (pre-squash)")
+    dims = [j for j in range(states.shape[1]) if clipped[j] > 0.01]
+    clipped_text = ", ".join(f"dim {j}: {clipped[j]:.2f}" for j in dims) or "none above 1%"
+    print(f"  share of states clipped at +-{CLIP_OBSERVATIONS:g} sd, by dimension: {clipped_text}")
+    print("  visited std / the statistics' std, by dimension: " + " ".join(f"{s:.2f}" for s in spread))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("models", type=Path, nargs="+", help="saved RKHSSAC models (.zip)")
+    parser.add_argument("--env", required=True, help="the Gymnasium id the models were trained on")
+    parser.add_argument("--episodes", type=int, default=10, help="deterministic episodes per model")
+    parser.add_argument("--first-seed", type=int, default=10_000, help="the first episode's reset seed")
+    args = parser.parse_args()
+    if args.episodes < 1:
+        raise SystemExit(f"--episodes must be at least 1, got {args.episodes}")
+    for path in args.models:
+        report(path, args.env, args.episodes, args.first_seed)
+
+
+if __name__ == "__main__":
+    main()
