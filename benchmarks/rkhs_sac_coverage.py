@@ -19,6 +19,7 @@ this prints:
 """
 
 import argparse
+from dataclasses import dataclass
 from pathlib import Path
 
 import gymnasium as gym
@@ -26,7 +27,7 @@ import numpy as np
 
 import sb3_rkhs  # noqa: F401  (registers the envs)
 from sb3_rkhs import RKHSSAC
-from sb3_rkhs.rkhs_sac.policies import CLIP_OBSERVATIONS
+from sb3_rkhs.rkhs_sac.policies import CLIP_OBSERVATIONS, KernelActor
 
 #: quantiles of the largest kernel value that are printed
 QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
@@ -66,34 +67,62 @@ def quantile_text(values: np.ndarray) -> str:
     return ", ".join(f"q{int(100 * q)} {v:.3g}" for q, v in zip(QUANTILES, np.quantile(values, QUANTILES), strict=True))
 
 
-def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
-    """Print the coverage figures of one saved model."""
-    model = RKHSSAC.load(path, device="cpu")
-    actor = model.actor
-    if not actor.initialized or actor.n_centres == 0:
-        raise ValueError(f"{path}: the actor has no dictionary yet (train it past learning_starts first)")
-    states, returns = visited_states(model, env_id, episodes, first_seed)
-    centres = actor.centres_array()
+@dataclass
+class Coverage:
+    """What a kernel actor's dictionary reaches on a set of states.
+
+    :param nearest: (N,) max_i κ(c_i, s) for each state s
+    :param centre_nearest: (n,) each centre's largest kernel value to another centre
+    :param kernel_part: (N, m) the kernel part Σ_i κ(c_i, s) α_i of μ
+    :param linear_part: (N, m) the linear part Wᵀ f(s) of μ (zeros without one)
+    :param clipped: (d,) the share of states whose standardised feature is clipped, by dimension
+    :param spread: (d,) the states' standard deviation over the statistics', by dimension
+    """
+
+    nearest: np.ndarray
+    centre_nearest: np.ndarray
+    kernel_part: np.ndarray
+    linear_part: np.ndarray
+    clipped: np.ndarray
+    spread: np.ndarray
+
+
+def coverage(actor: KernelActor, states: np.ndarray) -> Coverage:
+    """The coverage figures of a trained kernel actor on (N, d) states (a dictionary of at least 2 centres)."""
+    if not actor.initialized or actor.n_centres < 2:
+        raise ValueError("the actor needs its statistics and at least 2 centres (train it past learning_starts first)")
     gram = actor.gram(states)
-    nearest = gram.max(axis=1)
-    centre_gram = actor.gram(centres)
+    centre_gram = actor.gram(actor.centres_array())
     np.fill_diagonal(centre_gram, 0.0)  # each centre's nearest other centre
     kernel_part = gram @ actor.coefficients()
     weights = actor.linear_weights.detach().numpy()
     linear_part = actor.linear_features(states) @ weights if actor.linear else np.zeros_like(kernel_part)
     mean, std = actor.feature_mean.detach().numpy(), actor.feature_std.detach().numpy()
     clipped = np.mean(np.abs((states - mean) / std) > CLIP_OBSERVATIONS, axis=0)
-    spread = states.std(axis=0) / std
+    return Coverage(
+        gram.max(axis=1), centre_gram.max(axis=1), kernel_part, linear_part, clipped, states.std(axis=0) / std
+    )
+
+
+def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
+    """Print the coverage figures of one saved model."""
+    model = RKHSSAC.load(path, device="cpu")
+    actor = model.actor
+    states, returns = visited_states(model, env_id, episodes, first_seed)
+    cover = coverage(actor, states)
     print(f"{path}: {episodes} deterministic episodes of {env_id}, {len(states)} states, return {np.mean(returns):.1f}")
     print(f"  dictionary: {actor.n_centres} centres of {actor.max_centres}")
-    print(f"  max_i k(c_i, s) on visited states: {quantile_text(nearest)}")
-    print(f"  max_j k(c_i, c_j), each centre's nearest other centre: {quantile_text(centre_gram.max(axis=1))}")
-    print(f"  share of visited states with max_i k(c_i, s) < 0.01: {np.mean(nearest < 0.01):.3f}")
-    print(f"  RMS of mu's kernel part {rms(kernel_part):.3f}, of its linear part {rms(linear_part):.3f} (pre-squash)")
-    dims = [j for j in range(states.shape[1]) if clipped[j] > 0.01]
-    clipped_text = ", ".join(f"dim {j}: {clipped[j]:.2f}" for j in dims) or "none above 1%"
+    print(f"  max_i k(c_i, s) on visited states: {quantile_text(cover.nearest)}")
+    print(f"  max_j k(c_i, c_j), each centre's nearest other centre: {quantile_text(cover.centre_nearest)}")
+    print(f"  share of visited states with max_i k(c_i, s) < 0.01: {np.mean(cover.nearest < 0.01):.3f}")
+    print(
+        f"  RMS of mu's kernel part {rms(cover.kernel_part):.3f}, of its linear part {rms(cover.linear_part):.3f}"
+        " (pre-squash)"
+    )
+    dims = [j for j in range(states.shape[1]) if cover.clipped[j] > 0.01]
+    clipped_text = ", ".join(f"dim {j}: {cover.clipped[j]:.2f}" for j in dims) or "none above 1%"
     print(f"  share of states clipped at +-{CLIP_OBSERVATIONS:g} sd, by dimension: {clipped_text}")
-    print("  visited std / the statistics' std, by dimension: " + " ".join(f"{s:.2f}" for s in spread))
+    print("  visited std / the statistics' std, by dimension: " + " ".join(f"{s:.2f}" for s in cover.spread))
 
 
 def main() -> None:
