@@ -12,7 +12,8 @@ this prints:
 - the root-mean-square of the kernel part and of the linear part of μ on the visited states;
 - the share of visited states whose standardised feature is clipped, for each state dimension
   where it exceeds 1%, and the ratio of the visited states' standard deviation to the one the
-  statistics were taken with.
+  statistics were taken with;
+- the return of the same episodes with the kernel part removed (μ the linear part alone).
 
     python benchmarks/log_run.py --env HalfCheetah-v5 --algo rkhs_sac --set defaults --seed 2 --out logs/hc2
     python benchmarks/rkhs_sac_coverage.py --env HalfCheetah-v5 logs/hc2/model.zip
@@ -24,6 +25,7 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+import torch as th
 
 import sb3_rkhs  # noqa: F401  (registers the envs)
 from sb3_rkhs import RKHSSAC
@@ -123,6 +125,10 @@ def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
     clipped_text = ", ".join(f"dim {j}: {cover.clipped[j]:.2f}" for j in dims) or "none above 1%"
     print(f"  share of states clipped at +-{CLIP_OBSERVATIONS:g} sd, by dimension: {clipped_text}")
     print("  visited std / the statistics' std, by dimension: " + " ".join(f"{s:.2f}" for s in cover.spread))
+    with th.no_grad():
+        actor.theta.zero_()  # the kernel part removed: mu is the linear part alone
+    _, linear_returns = visited_states(model, env_id, episodes, first_seed)
+    print(f"  return with the kernel part removed (the linear part alone): {np.mean(linear_returns):.1f}")
 
 
 def main() -> None:

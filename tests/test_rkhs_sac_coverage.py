@@ -71,6 +71,7 @@ def test_the_script_prints_the_figures_of_a_saved_model(trained):
     )
     assert "1 deterministic episodes of Pendulum-v1, 200 states" in done.stdout
     assert "max_i k(c_i, s) on visited states: q10" in done.stdout
+    assert "return with the kernel part removed (the linear part alone): " in done.stdout
     refused = subprocess.run(
         [sys.executable, str(SCRIPT), "--env", "Pendulum-v1", "--episodes", "0", str(path)],
         capture_output=True,
