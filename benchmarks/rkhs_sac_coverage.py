@@ -11,8 +11,8 @@ this prints:
   1 on a centre, near 0 far from all of them), and the same for the centres' own states;
 - the root-mean-square of the kernel part and of the linear part of μ on the visited states;
 - the share of visited states whose standardised feature is clipped, for each state dimension
-  where it exceeds 1%, and the ratio of the visited states' standard deviation to the one the
-  statistics were taken with;
+  where it exceeds 1%, the visited states' mean, and the ratio of their standard deviation to the
+  one the statistics were taken with;
 - the return of the same episodes with the kernel part removed (μ the linear part alone).
 
     python benchmarks/log_run.py --env HalfCheetah-v5 --algo rkhs_sac --set defaults --seed 2 --out logs/hc2
@@ -124,6 +124,7 @@ def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
     dims = [j for j in range(states.shape[1]) if cover.clipped[j] > 0.01]
     clipped_text = ", ".join(f"dim {j}: {cover.clipped[j]:.2f}" for j in dims) or "none above 1%"
     print(f"  share of states clipped at +-{CLIP_OBSERVATIONS:g} sd, by dimension: {clipped_text}")
+    print("  visited mean, by dimension: " + " ".join(f"{m:.2f}" for m in states.mean(axis=0)))
     print("  visited std / the statistics' std, by dimension: " + " ".join(f"{s:.2f}" for s in cover.spread))
     with th.no_grad():
         actor.theta.zero_()  # the kernel part removed: mu is the linear part alone
