@@ -22,6 +22,7 @@ this prints:
 import argparse
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
@@ -29,34 +30,45 @@ import torch as th
 
 import sb3_rkhs  # noqa: F401  (registers the envs)
 from sb3_rkhs import RKHSSAC
+from sb3_rkhs.experiments.curves import episode_returns
 from sb3_rkhs.rkhs_sac.policies import CLIP_OBSERVATIONS, KernelActor
 
 #: quantiles of the largest kernel value that are printed
 QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
 
 
-def visited_states(model: RKHSSAC, env_id: str, episodes: int, first_seed: int) -> tuple[np.ndarray, list[float]]:
-    """(N, d) the states in which the deterministic policy acts over ``episodes`` episodes, and their returns.
+class StateRecorder(gym.Wrapper):
+    """Records every state in which an action is taken (the state a reset or a step returns, until the episode ends)."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.states: list[np.ndarray] = []
+
+    def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
+        obs, info = self.env.reset(**kwargs)
+        self.states.append(np.array(obs, dtype=np.float64))
+        return obs, info
+
+    def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if not (terminated or truncated):
+            self.states.append(np.array(obs, dtype=np.float64))
+        return obs, reward, terminated, truncated, info
+
+
+def visited_states(model: RKHSSAC, env_id: str, episodes: int, first_seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """(N, d) the states in which the deterministic policy acts over ``episodes`` episodes (the sweep's
+    evaluation loop), and the (episodes,) undiscounted returns.
 
     :param model: a trained RKHSSAC
     :param env_id: its Gymnasium id
     :param episodes: the number of episodes (episode i reset with seed ``first_seed + i``)
     :param first_seed: the first episode's seed
     """
-    env = gym.make(env_id)
-    states, returns = [], []
-    for i in range(episodes):
-        obs, _ = env.reset(seed=first_seed + i)
-        done, total = False, 0.0
-        while not done:
-            states.append(obs)
-            action, _ = model.predict(obs, deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += float(reward)
-            done = terminated or truncated
-        returns.append(total)
-    env.close()
-    return np.asarray(states, dtype=np.float64), returns
+    recorder = StateRecorder(gym.make(env_id))
+    returns = episode_returns(model, recorder, episodes, model.gamma, first_seed)[:, 0]
+    recorder.close()
+    return np.asarray(recorder.states), returns
 
 
 def rms(values: np.ndarray) -> float:
@@ -127,7 +139,7 @@ def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
     print("  visited mean, by dimension: " + " ".join(f"{m:.2f}" for m in states.mean(axis=0)))
     print("  visited std / the statistics' std, by dimension: " + " ".join(f"{s:.2f}" for s in cover.spread))
     with th.no_grad():
-        actor.theta.zero_()  # the kernel part removed: mu is the linear part alone
+        actor.theta.zero_()  # the kernel part removed (on this loaded copy): mu is the linear part alone
     _, linear_returns = visited_states(model, env_id, episodes, first_seed)
     print(f"  return with the kernel part removed (the linear part alone): {np.mean(linear_returns):.1f}")
 
