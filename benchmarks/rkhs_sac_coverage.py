@@ -3,9 +3,9 @@
 RKHSSAC takes its kernel's bandwidth and its linear part's standardisation once, when training
 starts, and fills its dictionary from the first replay states; the mean is
 μ(s) = Σ_i κ(c_i, s) α_i + Wᵀ f(s). If the trained policy visits states far from every centre, the
-kernel part is near 0 there and μ is its linear part alone, on features clipped at ±5 of the
-first states' standard deviations. For each saved model, over deterministic episodes of its env,
-this prints:
+kernel part is near 0 there and μ is its linear part alone, on features clipped at
+±``clip_observations`` (5 by default) of the first states' standard deviations. For each saved
+model, over deterministic episodes of its env, this prints:
 
 - the largest kernel value from each visited state to the dictionary, max_i κ(c_i, s) (quantiles;
   1 on a centre, near 0 far from all of them), and the same for the centres' own states;
@@ -31,7 +31,7 @@ import torch as th
 import sb3_rkhs  # noqa: F401  (registers the envs)
 from sb3_rkhs import RKHSSAC
 from sb3_rkhs.experiments.curves import episode_returns
-from sb3_rkhs.rkhs_sac.policies import CLIP_OBSERVATIONS, KernelActor
+from sb3_rkhs.rkhs_sac.policies import KernelActor
 
 #: quantiles of the largest kernel value that are printed
 QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
@@ -112,7 +112,7 @@ def coverage(actor: KernelActor, states: np.ndarray) -> Coverage:
     weights = actor.linear_weights.detach().numpy()
     linear_part = actor.linear_features(states) @ weights if actor.linear else np.zeros_like(kernel_part)
     mean, std = actor.feature_mean.detach().numpy(), actor.feature_std.detach().numpy()
-    clipped = np.mean(np.abs((states - mean) / std) > CLIP_OBSERVATIONS, axis=0)
+    clipped = np.mean(np.abs((states - mean) / std) > actor.clip_observations, axis=0)
     return Coverage(
         gram.max(axis=1), centre_gram.max(axis=1), kernel_part, linear_part, clipped, states.std(axis=0) / std
     )
@@ -135,7 +135,7 @@ def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
     )
     dims = [j for j in range(states.shape[1]) if cover.clipped[j] > 0.01]
     clipped_text = ", ".join(f"dim {j}: {cover.clipped[j]:.2f}" for j in dims) or "none above 1%"
-    print(f"  share of states clipped at +-{CLIP_OBSERVATIONS:g} sd, by dimension: {clipped_text}")
+    print(f"  share of states clipped at +-{actor.clip_observations:g} sd, by dimension: {clipped_text}")
     print("  visited mean, by dimension: " + " ".join(f"{m:.2f}" for m in states.mean(axis=0)))
     print("  visited std / the statistics' std, by dimension: " + " ".join(f"{s:.2f}" for s in cover.spread))
     with th.no_grad():

@@ -313,6 +313,25 @@ def test_predict_is_numpy_and_clipped_to_the_box_and_refuses_bad_observations():
         model.predict(gym.make(PENDULUM).reset(seed=0))
 
 
+def test_clip_observations_bounds_the_linear_features_and_is_saved_and_exported(tmp_path):
+    rng = np.random.default_rng(3)
+    states = rng.normal(size=(200, 3))
+    far = np.array([[0.0, 40.0, -0.5]])  # 40 standard deviations out in dimension 1
+    for clip in (5.0, 50.0):
+        actor = KernelActor(obs_dim=3, action_dim=1, clip_observations=clip)
+        actor.initialize(states)
+        z = (far - actor.feature_mean.numpy()) / actor.feature_std.numpy()
+        np.testing.assert_allclose(actor.linear_features(far)[0, :3], np.clip(z[0], -clip, clip))
+    model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=50, policy_kwargs={"clip_observations": 2.0})
+    model.learn(120)
+    model.save(tmp_path / "model.zip")
+    loaded = RKHSSAC.load(tmp_path / "model.zip")
+    assert loaded.actor.clip_observations == 2.0
+    obs = 5.0 * rng.normal(size=(64, 3))  # many features beyond 2 standard deviations
+    np.testing.assert_array_equal(loaded.actor.mean(obs), model.actor.mean(obs))
+    assert model.policy.export_form().clip == 2.0
+
+
 def test_bad_spaces_hyperparameters_and_files_get_clear_errors(tmp_path):
     with pytest.raises(ValueError, match="Box action space"):
         RKHSSAC("RKHSSACPolicy", "CartPole-v1")
@@ -325,6 +344,7 @@ def test_bad_spaces_hyperparameters_and_files_get_clear_errors(tmp_path):
         ({"policy_kwargs": {"kernel": "cosine"}}, "unknown kernel"),
         ({"policy_kwargs": {"sigma_init": 0.0}}, "sigma_init must be positive"),
         ({"policy_kwargs": {"state_dependent_std": "yes"}}, "state_dependent_std must be True or False"),
+        ({"policy_kwargs": {"clip_observations": 0.0}}, "clip_observations must be a positive number"),
         ({"n_threads": 0}, "n_threads must be an integer >= 1"),
     ):
         with pytest.raises(ValueError, match=match):

@@ -3,9 +3,9 @@ SAC's twin Q-networks.
 
 The actor's pre-squash mean is μ(s) = Σ_i κ(c_i, s) α_i + Wᵀ f(s): a kernel expansion on a bounded
 dictionary of centres C (at most ``max_centres``, taken from replay states) plus a linear part on
-the standardised states f(s) = [clip((s − m) / sd, ±5); 1], the same function class as
-RKHSActorCritic's mean. Its log-std is state-independent. Actions are a = tanh(μ(s) + σ ε) in
-[-1, 1], rescaled to the action box, as SB3's SAC acts.
+the standardised states f(s) = [clip((s − m) / sd, ±c); 1] (c = ``clip_observations``, 5 by
+default), the same function class as RKHSActorCritic's mean. Its log-std is state-independent.
+Actions are a = tanh(μ(s) + σ ε) in [-1, 1], rescaled to the action box, as SB3's SAC acts.
 
 The kernel part is held in an orthonormal basis of the dictionary's span: with K_CC = L Lᵀ (an
 incremental Cholesky factor, so adding a centre changes no earlier coordinate), α = L⁻ᵀ θ and the
@@ -43,7 +43,7 @@ LOG_STD_BOUNDS = (-5.0, 2.0)
 #: relative jitter on the dictionary's kernel diagonal; a candidate centre whose residual variance
 #: (κ(c, c) − ‖L⁻¹ κ(C, c)‖²) falls below it is linearly dependent on the dictionary and is not added
 DICTIONARY_JITTER = 1e-6
-#: the linear part's standardised states are clipped to ± this many standard deviations
+#: the default clip of the linear part's standardised states, in standard deviations
 CLIP_OBSERVATIONS = 5.0
 #: the ridge of :meth:`KernelActor.refresh`'s fit, times the number of states: a penalty on the RKHS
 #: norm of the refitted kernel part (and on the linear weights), small against κ's values (≤ 1)
@@ -77,6 +77,8 @@ class KernelActor(nn.Module):
     :param state_dependent_std: log σ(s) = log_std + Σ_i κ(c_i, s) β_i on the same dictionary (its
         coordinates in the same orthonormal basis, trained by the same functional gradient), instead
         of one log σ for every state
+    :param clip_observations: the linear part's standardised states are clipped to ± this many
+        standard deviations of the states the statistics are taken on
     """
 
     centres: th.Tensor
@@ -98,6 +100,7 @@ class KernelActor(nn.Module):
         linear: bool = True,
         sigma_init: float = 1.0,
         state_dependent_std: bool = False,
+        clip_observations: float = CLIP_OBSERVATIONS,
     ) -> None:
         super().__init__()
         if kernel not in KERNELS:
@@ -113,6 +116,9 @@ class KernelActor(nn.Module):
         if not isinstance(state_dependent_std, (bool, np.bool_)):
             raise ValueError(f"state_dependent_std must be True or False, got {state_dependent_std!r}")
         self.state_dependent_std = bool(state_dependent_std)
+        self.clip_observations = check_positive(
+            "clip_observations", clip_observations, "a positive number of standard deviations"
+        )
         m, d = action_dim, obs_dim
         self.theta = nn.Parameter(th.zeros(max_centres, m, dtype=th.float64), requires_grad=False)
         self.linear_weights = nn.Parameter(th.zeros(d + 1, m, dtype=th.float64), requires_grad=False)
@@ -200,7 +206,8 @@ class KernelActor(nn.Module):
 
     def linear_features(self, observations: np.ndarray) -> np.ndarray:
         """f(S), the (N, d + 1) features of the linear part."""
-        return standardised_features(observations, self._np("feature_mean"), self._np("feature_std"), CLIP_OBSERVATIONS)
+        mean, std = self._np("feature_mean"), self._np("feature_std")
+        return standardised_features(observations, mean, std, self.clip_observations)
 
     # ----------------------------------------------------------------- the policy
     def gram(self, observations: np.ndarray) -> np.ndarray:
@@ -454,6 +461,8 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
     :param sigma_init: the actor's initial pre-squash σ
     :param state_dependent_std: make the actor's log σ(s) a kernel expansion on the dictionary (plus
         the state-independent ``log_std``) instead of one value for every state
+    :param clip_observations: the clip of the actor's linear part's standardised states, in standard
+        deviations
     :param actor_lr: the actor's Adam step size (None: the critics' learning rate)
     :param net_arch: the Q-networks' hidden layers
     :param activation_fn: the Q-networks' activation
@@ -473,6 +482,7 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
         linear: bool = True,
         sigma_init: float = 1.0,
         state_dependent_std: bool = False,
+        clip_observations: float = CLIP_OBSERVATIONS,
         actor_lr: float | None = None,
         net_arch: list[int] | None = None,
         activation_fn: type[nn.Module] = nn.ReLU,
@@ -494,7 +504,7 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
         self.n_critics = n_critics
         self.actor_kwargs: dict[str, Any] = dict(
             max_centres=max_centres, kernel=kernel, bandwidth_scale=bandwidth_scale, linear=linear,
-            sigma_init=sigma_init, state_dependent_std=state_dependent_std,
+            sigma_init=sigma_init, state_dependent_std=state_dependent_std, clip_observations=clip_observations,
         )  # fmt: skip
         self.actor_lr = None if actor_lr is None else check_positive("actor_lr", actor_lr)
         self.rng = np.random.default_rng()
@@ -567,7 +577,7 @@ class RKHSSACPolicy(ExportablePolicy, BasePolicy):
         return PolicyForm(
             actor.kernel_name, actor.kernel.bandwidth_for(d), actor.centres_array(), actor.coefficients(), **box,
             linear_weights=actor._np("linear_weights") if actor.linear else np.zeros((0, m)),
-            feature_mean=actor._np("feature_mean"), feature_std=actor._np("feature_std"), clip=CLIP_OBSERVATIONS,
+            feature_mean=actor._np("feature_mean"), feature_std=actor._np("feature_std"), clip=actor.clip_observations,
         )  # fmt: skip
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = False) -> th.Tensor:

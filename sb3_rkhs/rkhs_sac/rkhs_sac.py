@@ -78,8 +78,8 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     :param target_update_interval: gradient steps between two target updates; default 1
     :param target_entropy: the entropy target of ``ent_coef="auto"`` (``"auto"``: −dim(A)); default ``"auto"``
     :param policy_kwargs: keyword arguments of :class:`~sb3_rkhs.rkhs_sac.policies.RKHSSACPolicy`:
-        the actor's ``kernel``, ``bandwidth_scale``, ``linear``, ``sigma_init``, ``state_dependent_std``
-        and the critics' ``net_arch``, ``activation_fn``, ``n_critics``
+        the actor's ``kernel``, ``bandwidth_scale``, ``linear``, ``sigma_init``, ``state_dependent_std``,
+        ``clip_observations`` and the critics' ``net_arch``, ``activation_fn``, ``n_critics``
     :param n_threads: BLAS threads of the actor's numpy during ``learn`` (None: the library default). The
         default, 1, is deliberate: the actor's matrices are small, and several BLAS threads competing
         with the critics' torch threads or other processes on few cores are slower than one; default 1
