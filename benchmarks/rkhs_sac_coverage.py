@@ -27,6 +27,7 @@ from typing import Any, SupportsFloat
 import gymnasium as gym
 import numpy as np
 import torch as th
+from stable_baselines3.common.base_class import BaseAlgorithm
 
 import sb3_rkhs  # noqa: F401  (registers the envs)
 from sb3_rkhs import RKHSSAC
@@ -56,11 +57,11 @@ class StateRecorder(gym.Wrapper):
         return obs, reward, terminated, truncated, info
 
 
-def visited_states(model: RKHSSAC, env_id: str, episodes: int, first_seed: int) -> tuple[np.ndarray, np.ndarray]:
+def visited_states(model: BaseAlgorithm, env_id: str, episodes: int, first_seed: int) -> tuple[np.ndarray, np.ndarray]:
     """(N, d) the states in which the deterministic policy acts over ``episodes`` episodes (the sweep's
     evaluation loop), and the (episodes,) undiscounted returns.
 
-    :param model: a trained RKHSSAC
+    :param model: a trained model (any SB3 algorithm)
     :param env_id: its Gymnasium id
     :param episodes: the number of episodes (episode i reset with seed ``first_seed + i``)
     :param first_seed: the first episode's seed
@@ -144,15 +145,21 @@ def report(path: Path, env_id: str, episodes: int, first_seed: int) -> None:
     print(f"  return with the kernel part removed (the linear part alone): {np.mean(linear_returns):.1f}")
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("models", type=Path, nargs="+", help="saved RKHSSAC models (.zip)")
-    parser.add_argument("--env", required=True, help="the Gymnasium id the models were trained on")
+def parse_episode_arguments(parser: argparse.ArgumentParser) -> argparse.Namespace:
+    """Add ``--episodes`` and ``--first-seed`` (the sweep's evaluation episodes) to ``parser`` and parse."""
     parser.add_argument("--episodes", type=int, default=10, help="deterministic episodes per model")
     parser.add_argument("--first-seed", type=int, default=10_000, help="the first episode's reset seed")
     args = parser.parse_args()
     if args.episodes < 1:
         raise SystemExit(f"--episodes must be at least 1, got {args.episodes}")
+    return args
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("models", type=Path, nargs="+", help="saved RKHSSAC models (.zip)")
+    parser.add_argument("--env", required=True, help="the Gymnasium id the models were trained on")
+    args = parse_episode_arguments(parser)
     for path in args.models:
         report(path, args.env, args.episodes, args.first_seed)
 
