@@ -18,17 +18,14 @@ from pathlib import Path
 
 import numpy as np
 from rkhs_sac_coverage import parse_episode_arguments, visited_states
-from stable_baselines3 import PPO, SAC
-from stable_baselines3.common.base_class import BaseAlgorithm
 
-from sb3_rkhs import RKHSSAC, RKHSActorCritic
+from sb3_rkhs.experiments.configs import algorithm_classes
 
 ENV_ID = "HalfCheetah-v5"
 #: the observation's dimensions of the torso's pitch and of the forward velocity
 PITCH, VELOCITY = 1, 8
 #: a run is called flipped when more than this share of its states has the torso upside down
 FLIPPED_SHARE = 0.5
-ALGOS: dict[str, type[BaseAlgorithm]] = {"sac": SAC, "ppo": PPO, "rkhs_sac": RKHSSAC, "rkhs_ac": RKHSActorCritic}
 
 
 @dataclass
@@ -62,10 +59,11 @@ def posture(states: np.ndarray) -> Posture:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("models", type=Path, nargs="+", help="saved models (.zip) trained on HalfCheetah-v5")
-    parser.add_argument("--algo", required=True, choices=sorted(ALGOS), help="the algorithm the models were saved by")
+    algos = algorithm_classes()
+    parser.add_argument("--algo", required=True, choices=sorted(algos), help="the algorithm the models were saved by")
     args = parse_episode_arguments(parser)
     for path in args.models:
-        model = ALGOS[args.algo].load(path, device="cpu")
+        model = algos[args.algo].load(path, device="cpu")
         states, returns = visited_states(model, ENV_ID, args.episodes, args.first_seed)
         found = posture(states)
         print(
