@@ -9,12 +9,18 @@ evaluation callback is not attached, so no evaluation curve is recorded here.
 
     python benchmarks/log_run.py --env rkhs/MountainCar-v0 --algo rkhs2 --seed 6 --out logs/mc_seed6
     python benchmarks/log_run.py --env Hopper-v5 --algo rkhs_ac --set defaults --seed 9 --out logs/hopper9 --tensorboard
+
+``--checkpoint-every N`` also saves the model every N env steps (SB3's ``CheckpointCallback``, as
+``OUT/checkpoints/model_<steps>_steps.zip``), so that what a policy does can be looked at along the
+run; saving does not change the run. (SB3 calls the callback after each env step, before that
+step's gradient update, so an off-policy checkpoint at N steps precedes the update of step N.)
 """
 
 import argparse
 from pathlib import Path
 
 import torch
+from stable_baselines3.common.callbacks import CheckpointCallback
 from stable_baselines3.common.logger import configure
 from threadpoolctl import threadpool_limits
 
@@ -31,7 +37,12 @@ def main() -> None:
     parser.add_argument("--timesteps", type=int, default=None, help="env steps (default: the entry's budget)")
     parser.add_argument("--out", type=Path, required=True, help="folder of progress.csv (and the saved model)")
     parser.add_argument("--tensorboard", action="store_true", help="also write TensorBoard event files")
+    parser.add_argument(
+        "--checkpoint-every", type=int, default=0, metavar="N", help="also save the model every N env steps (0: never)"
+    )
     args = parser.parse_args()
+    if args.checkpoint_every < 0:
+        parser.error(f"--checkpoint-every takes a number of env steps >= 0, got {args.checkpoint_every}")
 
     torch.set_num_threads(1)  # single-threaded, as the sweep runner's jobs
     threadpool_limits(limits=1)
@@ -41,7 +52,12 @@ def main() -> None:
     formats = ["csv", "tensorboard"] if args.tensorboard else ["csv"]
     built.model.set_logger(configure(str(args.out), formats))
     print(f"{args.algo} on {args.env}, seed {args.seed}, {built.n_timesteps:,} env steps; config: {config.source}")
-    built.model.learn(built.n_timesteps, callback=built.callbacks or None, log_interval=1)
+    callbacks = list(built.callbacks)
+    if args.checkpoint_every:
+        n_envs = built.model.n_envs  # CheckpointCallback counts calls, one per vectorised step
+        save_freq = max(1, args.checkpoint_every // n_envs)
+        callbacks.append(CheckpointCallback(save_freq, str(args.out / "checkpoints"), name_prefix="model"))
+    built.model.learn(built.n_timesteps, callback=callbacks or None, log_interval=1)
     built.model.save(args.out / "model.zip")
     print(f"logged every iteration to {args.out / 'progress.csv'}; model saved to {args.out / 'model.zip'}")
 

@@ -64,3 +64,30 @@ def test_log_run_logs_every_iteration_and_trains_the_runners_model(tmp_path):
     np.testing.assert_array_equal(
         logged.predict(obs, deterministic=True)[0], built.model.predict(obs, deterministic=True)[0]
     )
+
+
+def test_checkpoints_are_saved_along_the_run_and_do_not_change_it(tmp_path):
+    from sb3_rkhs import RKHSSAC
+
+    def run(out: Path, *extra: str) -> subprocess.CompletedProcess:
+        command = [sys.executable, str(SCRIPT), "--env", "Pendulum-v1", "--algo", "rkhs_sac", "--set", "defaults"]
+        command += ["--seed", "1", "--timesteps", "400", "--out", str(out), *extra]
+        return subprocess.run(command, capture_output=True, text=True, check=False)
+
+    refused = run(tmp_path / "bad", "--checkpoint-every", "-5")
+    assert refused.returncode == 2 and "--checkpoint-every" in refused.stderr
+    assert run(tmp_path / "plain").returncode == 0
+    assert run(tmp_path / "saved", "--checkpoint-every", "200").returncode == 0
+    saved = sorted(p.name for p in (tmp_path / "saved" / "checkpoints").iterdir())
+    assert saved == ["model_200_steps.zip", "model_400_steps.zip"]
+    obs = np.random.default_rng(0).uniform(-1.0, 1.0, size=(16, 3))
+    plain = RKHSSAC.load(tmp_path / "plain" / "model.zip", device="cpu").predict(obs, deterministic=True)[0]
+    final = RKHSSAC.load(tmp_path / "saved" / "model.zip", device="cpu").predict(obs, deterministic=True)[0]
+    last = RKHSSAC.load(tmp_path / "saved" / "checkpoints" / "model_400_steps.zip", device="cpu")
+    early = RKHSSAC.load(tmp_path / "saved" / "checkpoints" / "model_200_steps.zip", device="cpu")
+    np.testing.assert_array_equal(final, plain)  # saving along the run does not change it
+    # SB3 calls the callback after each env step and before that step's gradient update, so the
+    # checkpoint at 400 is the model one update before the end: near the final one, unlike step 200's
+    gap_last = np.abs(last.predict(obs, deterministic=True)[0] - final).max()
+    gap_early = np.abs(early.predict(obs, deterministic=True)[0] - final).max()
+    assert gap_last < gap_early, (gap_last, gap_early)

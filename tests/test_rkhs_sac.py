@@ -198,6 +198,47 @@ def test_refresh_retakes_the_statistics_and_dictionary_and_refits_the_policy(sta
         actor.refresh(np.where(np.arange(3) == 1, np.nan, shifted))
 
 
+def test_fit_is_the_ridge_fit_of_the_targets_in_the_rkhs_norm_and_can_keep_the_statistics():
+    """fit() against an independent solve of the same objective in α-coordinates: min over (α, w) of
+    ‖κ(S, C) α + f(S) w − Y‖² + λN (αᵀ K_CC α + ‖w‖²), as one stacked least-squares problem."""
+    from sb3_rkhs.rkhs_sac.policies import REFRESH_RIDGE
+
+    rng = np.random.default_rng(11)
+    actor = KernelActor(obs_dim=3, action_dim=2, max_centres=15)
+    first = rng.normal(size=(100, 3))
+    actor.initialize(first)
+    bandwidth, mean = actor.bandwidth.numpy().copy(), actor.feature_mean.numpy().copy()
+    states = 1.5 * rng.normal(size=(250, 3)) + 0.5
+    targets = np.column_stack([np.sin(states[:, 0]) + states[:, 1], np.cos(states[:, 2]) * states[:, 0]])
+    actor.fit(states, targets, take_statistics=False)
+    np.testing.assert_array_equal(actor.bandwidth.numpy(), bandwidth)  # the statistics are kept
+    np.testing.assert_array_equal(actor.feature_mean.numpy(), mean)
+    assert actor.n_centres == 15
+    gram, k_cc = actor.kernel(states, actor.centres_array()), actor.kernel(actor.centres_array())
+    features = actor.linear_features(states)
+    lam = REFRESH_RIDGE * states.shape[0]
+    root = cholesky(k_cc + 1e-12 * np.eye(15), lower=False)  # Rᵀ R = K_CC: ‖R α‖² = αᵀ K_CC α
+    stacked = np.block(
+        [[gram, features], [np.sqrt(lam) * root, np.zeros((15, 4))], [np.zeros((4, 15)), np.sqrt(lam) * np.eye(4)]]
+    )
+    solution = np.linalg.lstsq(stacked, np.vstack([targets, np.zeros((19, 2))]), rcond=None)[0]
+    held_out = rng.normal(size=(50, 3))
+    expected = (
+        actor.kernel(held_out, actor.centres_array()) @ solution[:15] + actor.linear_features(held_out) @ solution[15:]
+    )
+    np.testing.assert_allclose(actor.mean(held_out), expected, rtol=1e-6, atol=1e-6)
+    actor.fit(states, targets)  # take_statistics=True: the statistics of ``states``
+    np.testing.assert_allclose(actor.feature_mean.numpy(), states.mean(axis=0), rtol=1e-12)
+    with pytest.raises(ValueError, match=r"finite \(N, 2\) mean targets"):
+        actor.fit(states, targets[:, :1])
+    with pytest.raises(ValueError, match="mean targets"):
+        actor.fit(states, np.where(np.arange(2) == 0, np.nan, targets))
+    with pytest.raises(ValueError, match=r"fit\(\) takes \(N, 3\) states"):
+        actor.fit(states[:, :2], targets)
+    with pytest.raises(RuntimeError, match="statistics taken first"):
+        KernelActor(obs_dim=3, action_dim=2).fit(states, targets, take_statistics=False)
+
+
 def test_refresh_interval_refreshes_the_actor_and_restarts_its_adam_moments(tmp_path, monkeypatch):
     calls = []
     original = KernelActor.refresh

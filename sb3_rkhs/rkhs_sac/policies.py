@@ -345,32 +345,61 @@ class KernelActor(nn.Module):
         """Re-take the statistics and the dictionary on ``states``, and refit the policy to what it was there.
 
         The bandwidth and the linear part's standardisation are taken again on the states, the
-        dictionary is emptied and regrown from them (the most novel first, up to ``max_centres``, as
-        :meth:`grow` adds), and the new coordinates are the ridge least-squares fit of the old mean
-        μ(S) (and, with ``state_dependent_std``, of the old log-std expansion) on the states:
-        min ‖Φ w − μ_old(S)‖² + λN‖w‖², Φ = [κ(S, C′) L′⁻ᵀ, f′(S)], λ = :data:`REFRESH_RIDGE`, where
-        ‖θ‖ is the RKHS norm of the kernel part. ``log_std`` is kept. The statistics taken when
-        training starts come from random-action states; a refresh lets the kernel's scale and centres
-        follow the states the policy visits later. The optimizer's moments, which are in the old
-        basis, are the caller's to reset.
+        dictionary is emptied and regrown from them, and the new coordinates are the ridge fit of
+        the old mean μ(S) (and, with ``state_dependent_std``, of the old log-std expansion) on the
+        states (:meth:`fit`). ``log_std`` is kept. The statistics taken when training starts come
+        from random-action states; a refresh lets the kernel's scale and centres follow the states
+        the policy visits later. The optimizer's moments, which are in the old basis, are the
+        caller's to reset.
 
         :param states: (N, d) states, N ≥ 2 (replay states)
         :return: the root-mean-square change of μ on the states (pre-squash units)
         """
         if not self.initialized:
             raise RuntimeError("refresh() needs the statistics taken first; train first")
-        states = np.asarray(states, dtype=np.float64)
-        if states.ndim != 2 or states.shape[1] != self.obs_dim or states.shape[0] < 2:
-            raise ValueError(f"refresh() takes (N, {self.obs_dim}) states with N >= 2, got shape {states.shape}")
-        if not np.all(np.isfinite(states)):
-            raise ValueError("refresh() takes finite states; got NaN or infinite values")
+        states = self._checked_states("refresh", states)
         old_gram = self.gram(states) if self.n_centres else None
         old_mean = self.mean(states, old_gram)
         old_log_std = (
             old_gram @ self.coefficients("log_std_theta") if self.state_dependent_std and old_gram is not None else None
         )
-        self.bandwidth.zero_()  # not initialized: initialize() takes the statistics again
-        self.initialize(states)
+        self.fit(states, old_mean, old_log_std)
+        return float(np.sqrt(np.mean((self.mean(states) - old_mean) ** 2)))
+
+    def fit(
+        self,
+        states: np.ndarray,
+        mean_targets: np.ndarray,
+        log_std_targets: np.ndarray | None = None,
+        take_statistics: bool = True,
+    ) -> None:
+        """Rebuild the dictionary on ``states`` and set the policy to the ridge fit of given values there.
+
+        With ``take_statistics`` the bandwidth and the linear part's standardisation are taken
+        again on the states (otherwise those already taken are kept). The dictionary is emptied and
+        regrown from the states (the most novel first, up to ``max_centres``, as :meth:`grow` adds),
+        and the coordinates are min ‖Φ w − targets‖² + λN‖w‖², Φ = [κ(S, C′) L′⁻ᵀ, f′(S)],
+        λ = :data:`REFRESH_RIDGE` (‖θ‖ is the RKHS norm of the kernel part, so λ penalises it and
+        the linear weights). ``log_std`` is kept; with ``state_dependent_std`` the log-std
+        expansion is fitted to ``log_std_targets`` (zero when None) on the kernel features alone.
+
+        :param states: (N, d) states, N ≥ 2
+        :param mean_targets: (N, m) the pre-squash means μ(S) to fit
+        :param log_std_targets: (N, m) the log-std expansion's values to fit (``state_dependent_std`` only)
+        :param take_statistics: take the bandwidth and the standardisation on ``states`` first
+        """
+        states = self._checked_states("fit", states)
+        mean_targets = np.asarray(mean_targets, dtype=np.float64)
+        if mean_targets.shape != (states.shape[0], self.action_dim) or not np.all(np.isfinite(mean_targets)):
+            raise ValueError(
+                f"fit() takes finite (N, {self.action_dim}) mean targets for N = {states.shape[0]} states, "
+                f"got shape {mean_targets.shape}"
+            )
+        if not take_statistics and not self.initialized:
+            raise RuntimeError("fit(take_statistics=False) needs the statistics taken first")
+        if take_statistics:
+            self.bandwidth.zero_()  # not initialized: initialize() takes the statistics again
+            self.initialize(states)
         for name in ("centres", "chol", "chol_inv", "theta", *(("log_std_theta",) if self.state_dependent_std else ())):
             self._np(name)[:] = 0.0
         self._np("n_centres_")[0] = 0
@@ -379,14 +408,22 @@ class KernelActor(nn.Module):
         n, batch = self.n_centres, states.shape[0]
         kernel_features = self.gram(states) @ self._np("chol_inv")[:n, :n].T  # κ(S, C′) L′⁻ᵀ
         design = np.hstack([kernel_features, self.linear_features(states)]) if self.linear else kernel_features
-        solution = ridge_fit(design, old_mean, REFRESH_RIDGE * batch)
+        solution = ridge_fit(design, mean_targets, REFRESH_RIDGE * batch)
         self._np("theta")[:n] = solution[:n]
         if self.linear:
             self._np("linear_weights")[:] = solution[n:]
-        if old_log_std is not None:
-            self._np("log_std_theta")[:n] = ridge_fit(kernel_features, old_log_std, REFRESH_RIDGE * batch)
+        if self.state_dependent_std and log_std_targets is not None:
+            self._np("log_std_theta")[:n] = ridge_fit(kernel_features, log_std_targets, REFRESH_RIDGE * batch)
         self._n_grown += 1  # the coordinates were written through numpy views
-        return float(np.sqrt(np.mean((self.mean(states) - old_mean) ** 2)))
+
+    def _checked_states(self, caller: str, states: np.ndarray) -> np.ndarray:
+        """``states`` as a finite (N, d) float64 array with N ≥ 2, or a ValueError naming ``caller``."""
+        states = np.asarray(states, dtype=np.float64)
+        if states.ndim != 2 or states.shape[1] != self.obs_dim or states.shape[0] < 2:
+            raise ValueError(f"{caller}() takes (N, {self.obs_dim}) states with N >= 2, got shape {states.shape}")
+        if not np.all(np.isfinite(states)):
+            raise ValueError(f"{caller}() takes finite states; got NaN or infinite values")
+        return states
 
     def loss_gradients(
         self,
