@@ -17,6 +17,16 @@ bandwidth and the standardisation on those states (what a refresh does in traini
 does when training starts). Returns are the mean over the sweep's deterministic evaluation
 episodes (reset seeds 10000, 10001, ...); the fitted states come from other episodes.
 
+``--optimise N1 N2 ...`` measures the training's step rule instead: a fresh actor (statistics taken
+on random-action states, as RKHSSAC starts) takes RKHSSAC's own actor steps (its dictionary growth,
+projected functional gradient and Adam step) on minibatches of the teacher's visited states,
+against the teacher's critics, frozen, and its entropy coefficient; it is evaluated after N1,
+N2, ... steps. If it reaches the teacher's return, the step rule can find the policy once the
+critic is good, and what holds a run back is the critic it trains with. ``--student sac`` runs
+the control: a fresh SB3 SAC actor (an MLP, its own Adam step) on the same minibatches against the
+same frozen critics, so that what the frozen critic does to any actor is told apart from what the
+kernel actor's step rule does.
+
     python benchmarks/log_run.py --env HalfCheetah-v5 --algo sac --set defaults --seed 2 --out sac2
     python benchmarks/rkhs_sac_capacity.py --env HalfCheetah-v5 --teacher-algo sac sac2/model.zip \\
         --bandwidth-scales 0.5 1 2 4 --max-centres 500 2000 --statistics random teacher
@@ -28,7 +38,9 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+import torch as th
 from rkhs_sac_coverage import visited_states
+from stable_baselines3 import SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
 
 from sb3_rkhs import RKHSSAC
@@ -112,6 +124,86 @@ def imitate(
     return rows
 
 
+def entropy_coefficient(model: BaseAlgorithm) -> float:
+    """α of a trained SAC-like model (learnt or fixed)."""
+    log_ent_coef = getattr(model, "log_ent_coef", None)
+    if log_ent_coef is not None:
+        return float(th.exp(log_ent_coef.detach()).item())
+    return float(model.ent_coef_tensor.item())
+
+
+def optimise_against(
+    teacher: BaseAlgorithm,
+    env_id: str,
+    policy_kwargs: dict,
+    checkpoints: list[int],
+    data_episodes: int,
+    eval_episodes: int,
+    seed: int,
+) -> tuple[list[tuple[int, float]], RKHSSAC]:
+    """Train a fresh RKHSSAC actor with RKHSSAC's actor step against the teacher's frozen critics.
+
+    :param teacher: a trained SAC-like model (``critic`` twin Q-networks on [-1, 1] actions)
+    :param env_id: its Gymnasium id
+    :param policy_kwargs: the student's ``policy_kwargs`` (and ``max_centres``)
+    :param checkpoints: the numbers of actor steps after which the actor is evaluated
+    :param data_episodes: deterministic teacher episodes whose states the minibatches are drawn from
+    :param eval_episodes: deterministic evaluation episodes
+    :param seed: the student's seed
+    :return: per checkpoint, (actor steps, return); and the trained student
+    """
+    kwargs = dict(policy_kwargs)
+    student = RKHSSAC(
+        "RKHSSACPolicy", env_id, max_centres=kwargs.pop("max_centres", 500), policy_kwargs=kwargs, seed=seed
+    )
+    actor, rng, alpha = student.actor, np.random.default_rng(seed), entropy_coefficient(teacher)
+    actor.initialize(random_action_states(env_id, student.learning_starts, seed))
+    states, _ = visited_states(teacher, env_id, data_episodes, DATA_SEED)
+    rows = []
+    for step in range(1, max(checkpoints) + 1):
+        obs = states[rng.integers(states.shape[0], size=student.batch_size)]
+        if (step - 1) % student.centre_interval == 0:
+            actor.grow(obs, 1)
+        gram = actor.gram(obs)
+        noise, actions, _ = actor.sample(obs, rng, actor.mean(obs, gram), gram)
+        actions_t = th.as_tensor(actions, dtype=th.float32).requires_grad_(True)
+        q_values = teacher.critic(th.as_tensor(obs, dtype=th.float32), actions_t)
+        (action_gradient,) = th.autograd.grad(th.min(th.cat(q_values, dim=1), dim=1)[0].sum(), actions_t)
+        student._actor_step(obs, noise, actions, action_gradient.numpy().astype(np.float64), alpha, gram)
+        if step in checkpoints:
+            _, returns = visited_states(student, env_id, eval_episodes, 10_000)
+            rows.append((step, float(np.mean(returns))))
+    return rows, student
+
+
+def optimise_sac_actor_against(
+    teacher: BaseAlgorithm, env_id: str, checkpoints: list[int], data_episodes: int, eval_episodes: int, seed: int
+) -> tuple[list[tuple[int, float]], SAC]:
+    """The control of :func:`optimise_against`: a fresh SB3 SAC actor (its defaults: an MLP, Adam at
+    3e-4) takes SAC's actor step, min E[α log π(a|s) − min_i Q_i(s, a)], on the same minibatches of
+    the teacher's visited states against the teacher's frozen critics and α.
+
+    :return: per checkpoint, (actor steps, return); and the trained student
+    """
+    student = SAC("MlpPolicy", env_id, seed=seed, device="cpu")
+    actor, rng, alpha = student.actor, np.random.default_rng(seed), entropy_coefficient(teacher)
+    teacher.critic.requires_grad_(False)
+    states, _ = visited_states(teacher, env_id, data_episodes, DATA_SEED)
+    rows = []
+    for step in range(1, max(checkpoints) + 1):
+        obs = th.as_tensor(states[rng.integers(states.shape[0], size=student.batch_size)], dtype=th.float32)
+        actions, log_prob = actor.action_log_prob(obs)
+        min_q = th.min(th.cat(teacher.critic(obs, actions), dim=1), dim=1)[0]
+        loss = (alpha * log_prob - min_q).mean()
+        actor.optimizer.zero_grad()
+        loss.backward()
+        actor.optimizer.step()
+        if step in checkpoints:
+            _, returns = visited_states(student, env_id, eval_episodes, 10_000)
+            rows.append((step, float(np.mean(returns))))
+    return rows, student
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("teacher", type=Path, help="the saved model (.zip) to imitate")
@@ -126,6 +218,10 @@ def main() -> None:
     parser.add_argument("--data-episodes", type=int, default=5, help="episodes of fitted states per round")
     parser.add_argument("--eval-episodes", type=int, default=10)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--optimise", type=int, nargs="+", default=None, metavar="N", help="train against the teacher's critics instead"
+    )
+    parser.add_argument("--student", choices=("rkhs_sac", "sac"), default="rkhs_sac", help="with --optimise")
     args = parser.parse_args()
     if args.rounds < 0 or args.data_episodes < 1 or args.eval_episodes < 1:
         parser.error("--rounds must be >= 0 and --data-episodes, --eval-episodes >= 1")
@@ -134,6 +230,27 @@ def main() -> None:
         parser.error(f"the teacher must act on a Box action space, got {teacher.action_space}")
     _, teacher_returns = visited_states(teacher, args.env, args.eval_episodes, 10_000)
     print(f"teacher {args.teacher}: return {np.mean(teacher_returns):.1f} on {args.eval_episodes} episodes")
+    if args.optimise is not None:
+        if min(args.optimise) < 1:
+            parser.error("--optimise takes numbers of actor steps >= 1")
+        print(f"actor steps against the teacher's critics, alpha {entropy_coefficient(teacher):.4g}")
+        if args.student == "sac":
+            print("SB3 SAC's actor | actor steps | return")
+            rows, _ = optimise_sac_actor_against(
+                teacher, args.env, sorted(args.optimise), args.data_episodes, args.eval_episodes, args.seed
+            )
+            for steps, value in rows:
+                print(f"MlpPolicy | {steps} | {value:.1f}", flush=True)
+            return
+        print("bandwidth_scale | max_centres | clip | actor steps | return")
+        for scale, centres, clip in itertools.product(args.bandwidth_scales, args.max_centres, args.clip_observations):
+            kwargs = {"bandwidth_scale": scale, "max_centres": centres, "clip_observations": clip}
+            rows, _ = optimise_against(
+                teacher, args.env, kwargs, sorted(args.optimise), args.data_episodes, args.eval_episodes, args.seed
+            )
+            for steps, value in rows:
+                print(f"{scale:g} | {centres} | {clip:g} | {steps} | {value:.1f}", flush=True)
+        return
     print("statistics | bandwidth_scale | max_centres | clip | round | states | action RMSE | return")
     grid = itertools.product(args.statistics, args.bandwidth_scales, args.max_centres, args.clip_observations)
     for statistics, scale, centres, clip in grid:
