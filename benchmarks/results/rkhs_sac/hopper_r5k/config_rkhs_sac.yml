@@ -1,0 +1,4 @@
+Hopper-v5:
+  n_timesteps: 100000
+  policy: 'RKHSSACPolicy'
+  refresh_interval: 5000

@@ -1,0 +1,4 @@
+Walker2d-v5:
+  n_timesteps: 100000
+  policy: 'RKHSSACPolicy'
+  refresh_interval: 5000
