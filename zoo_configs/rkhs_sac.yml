@@ -30,6 +30,8 @@ rkhs/PendulumSwingup-v0:
   centre_interval: 20
   batch_size: 256
   learning_starts: 1000
+  # tuned and measured without the actor's refresh (the default before it became 5000)
+  refresh_interval: 0
   policy_kwargs: "dict(bandwidth_scale=0.47, sigma_init=0.39)"
 
 InvertedPendulum-v5:

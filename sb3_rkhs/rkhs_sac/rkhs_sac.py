@@ -45,11 +45,11 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
        with coefficient 0, so the policy does not jump.
 
     Choices (documented): the kernel's bandwidth (0.5·√d times each state dimension's standard
-    deviation) and the linear part's standardisation are taken once, from the replay buffer when
-    training starts (after ``learning_starts`` steps), so the dictionary's Gram matrix never
-    changes and its Cholesky factor is only extended (unless ``refresh_interval`` takes them
-    again); the log-std is state-independent unless ``policy_kwargs=dict(state_dependent_std=True)``
-    makes it a second kernel expansion on the same
+    deviation) and the linear part's standardisation are taken from the replay buffer when
+    training starts (after ``learning_starts`` steps), and again every ``refresh_interval``
+    gradient steps; between two refreshes the dictionary's Gram matrix never changes and its
+    Cholesky factor is only extended; the log-std is state-independent unless
+    ``policy_kwargs=dict(state_dependent_std=True)`` makes it a second kernel expansion on the same
     dictionary (on rkhs/PendulumSwingup-v0 at 10k steps, seed 0, the state-independent one learnt
     more: 175.8 against 156.9).
 
@@ -63,7 +63,11 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         bandwidth, the standardisation and the dictionary are taken again on
         ``REFRESH_STATES_PER_CENTRE * max_centres`` replay states and the policy is refitted to what
         it was on them (:meth:`~sb3_rkhs.rkhs_sac.policies.KernelActor.refresh`), and the actor's
-        Adam moments, which were in the old basis, start again; default 0
+        Adam moments, which were in the old basis, start again; default 5000 (the states a
+        learning policy visits move away from the warm-up's: on Walker2d-v5, Hopper-v5 and Ant-v5
+        at 100k steps it raised the median of three seeds, 749 to 845, 952 to 1044 and 1008 to
+        1102; on HalfCheetah-v5 it lowered it, 3160 to 1472, where a run's final depends on
+        whether the cheetah flips onto its back)
     :param buffer_size: size of the replay buffer; default 1_000_000
     :param learning_starts: env steps of uniformly random actions before learning starts; default 100
     :param batch_size: minibatch size of each gradient step; default 256
@@ -103,7 +107,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         actor_lr: float = 3e-3,
         max_centres: int = 500,
         centre_interval: int = 20,
-        refresh_interval: int = 0,
+        refresh_interval: int = 5000,
         buffer_size: int = 1_000_000,
         learning_starts: int = 100,
         batch_size: int = 256,
