@@ -45,6 +45,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 
 from sb3_rkhs import RKHSSAC
 from sb3_rkhs.experiments.configs import algorithm_classes
+from sb3_rkhs.rkhs_sac.rkhs_sac import min_q_action_gradient
 
 #: the teacher's actions (in [-1, 1]) are clipped to ± this before artanh: pre-squash targets within ±3
 ACTION_CLIP = 0.995
@@ -166,10 +167,8 @@ def optimise_against(
             actor.grow(obs, 1)
         gram = actor.gram(obs)
         noise, actions, _ = actor.sample(obs, rng, actor.mean(obs, gram), gram)
-        actions_t = th.as_tensor(actions, dtype=th.float32).requires_grad_(True)
-        q_values = teacher.critic(th.as_tensor(obs, dtype=th.float32), actions_t)
-        (action_gradient,) = th.autograd.grad(th.min(th.cat(q_values, dim=1), dim=1)[0].sum(), actions_t)
-        student._actor_step(obs, noise, actions, action_gradient.numpy().astype(np.float64), alpha, gram)
+        _, action_gradient = min_q_action_gradient(teacher.critic, th.as_tensor(obs, dtype=th.float32), actions)
+        student._actor_step(obs, noise, actions, action_gradient, alpha, gram)
         if step in checkpoints:
             _, returns = visited_states(student, env_id, eval_episodes, 10_000)
             rows.append((step, float(np.mean(returns))))

@@ -26,6 +26,22 @@ REFRESH_STATES_PER_CENTRE = 4
 SelfRKHSSAC = TypeVar("SelfRKHSSAC", bound="RKHSSAC")
 
 
+def min_q_action_gradient(
+    critic: th.nn.Module, observations: th.Tensor, actions: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The twin critics' minimum and its gradient in the actions.
+
+    :param critic: twin Q-networks, ``critic(obs, actions)`` a tuple of (B, 1) tensors
+    :param observations: (B, d) tensor on the critic's device
+    :param actions: (B, k) actions in [-1, 1]
+    :return: min_i Q_i(s_t, a_t), shape (B,), and ∂/∂a min_i Q_i(s_t, a_t), shape (B, k), float64
+    """
+    actions_t = th.as_tensor(actions, dtype=th.float32, device=observations.device).requires_grad_(True)
+    min_q, _ = th.min(th.cat(critic(observations, actions_t), dim=1), dim=1)
+    (gradient,) = th.autograd.grad(min_q.sum(), actions_t)
+    return min_q.detach().cpu().numpy(), gradient.cpu().numpy().astype(np.float64)
+
+
 class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     """Soft Actor-Critic whose actor is a kernel policy (a tanh-squashed Gaussian with an RKHS mean).
 
@@ -273,11 +289,9 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             critic_loss.backward()
             self.critic.optimizer.step()
             # the actor: the functional gradient of E[α log π − min Q] through the critics' action gradient
-            actions_t = th.as_tensor(actions, dtype=th.float32, device=self.device).requires_grad_(True)
-            min_q, _ = th.min(th.cat(self.critic(data.observations, actions_t), dim=1), dim=1)
-            (action_gradient,) = th.autograd.grad(min_q.sum(), actions_t)
-            actor_losses.append(float(np.mean(alpha * log_prob - min_q.detach().cpu().numpy())))
-            self._actor_step(obs, noise, actions, action_gradient.cpu().numpy().astype(np.float64), alpha, gram)
+            min_q, action_gradient = min_q_action_gradient(self.critic, data.observations, actions)
+            actor_losses.append(float(np.mean(alpha * log_prob - min_q)))
+            self._actor_step(obs, noise, actions, action_gradient, alpha, gram)
             if self._n_updates % self.target_update_interval == 0:
                 polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
             self._n_updates += 1
