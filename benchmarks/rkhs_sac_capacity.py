@@ -154,21 +154,25 @@ def optimise_against(
     :return: per checkpoint, (actor steps, return); and the trained student
     """
     kwargs = dict(policy_kwargs)
+    # no refresh: the minibatches come from a fixed set of states, not from a growing replay buffer
     student = RKHSSAC(
-        "RKHSSACPolicy", env_id, max_centres=kwargs.pop("max_centres", 500), policy_kwargs=kwargs, seed=seed
+        "RKHSSACPolicy",
+        env_id,
+        max_centres=kwargs.pop("max_centres", 500),
+        refresh_interval=0,
+        policy_kwargs=kwargs,
+        seed=seed,
     )
-    actor, rng, alpha = student.actor, np.random.default_rng(seed), entropy_coefficient(teacher)
-    actor.initialize(random_action_states(env_id, student.learning_starts, seed))
+    rng, alpha = np.random.default_rng(seed), entropy_coefficient(teacher)
+    student.actor.initialize(random_action_states(env_id, student.learning_starts, seed))
     states, _ = visited_states(teacher, env_id, data_episodes, DATA_SEED)
     rows = []
     for step in range(1, max(checkpoints) + 1):
         obs = states[rng.integers(states.shape[0], size=student.batch_size)]
-        if (step - 1) % student.centre_interval == 0:
-            actor.grow(obs, 1)
-        gram = actor.gram(obs)
-        noise, actions, _ = actor.sample(obs, rng, actor.mean(obs, gram), gram)
+        gram, noise, actions, _ = student._sample_actions(obs, rng)  # grows the dictionary as train() does
         _, action_gradient = min_q_action_gradient(teacher.critic, th.as_tensor(obs, dtype=th.float32), actions)
         student._actor_step(obs, noise, actions, action_gradient, alpha, gram)
+        student._n_updates += 1
         if step in checkpoints:
             _, returns = visited_states(student, env_id, eval_episodes, 10_000)
             rows.append((step, float(np.mean(returns))))

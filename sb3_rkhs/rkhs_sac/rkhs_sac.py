@@ -252,10 +252,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             next_obs = data.next_observations.detach().cpu().numpy().astype(np.float64)
             if self.refresh_interval and self._n_updates and self._n_updates % self.refresh_interval == 0:
                 self._refresh_actor()
-            if self._n_updates % self.centre_interval == 0:  # the dictionary grows before the step's kernel block
-                actor.grow(obs, 1)
-            gram = actor.gram(obs) if actor.n_centres else None
-            noise, actions, log_prob = actor.sample(obs, self._rng, actor.mean(obs, gram), gram)
+            gram, noise, actions, log_prob = self._sample_actions(obs, self._rng)
             # the entropy coefficient, as SAC tunes it
             ent_coef_loss = None
             if self.ent_coef_optimizer is not None and self.log_ent_coef is not None:
@@ -312,6 +309,25 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         change = self.actor.refresh(states.detach().cpu().numpy().astype(np.float64))
         self.actor.optimizer.state.clear()
         self.logger.record("train/refresh_rmse", change)
+
+    def _sample_actions(
+        self, obs: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, np.ndarray]:
+        """The actor's half of a gradient step before the critics' update: every ``centre_interval``
+        updates (counted by ``_n_updates``) the dictionary gains the minibatch's most novel state,
+        before the step's kernel block is taken; then the minibatch's actions are sampled.
+
+        :param obs: (B, d) minibatch states
+        :param rng: the generator of the Gaussian noise
+        :return: the (B, n) kernel block K(S, C) (None while the dictionary is empty), the (B, k)
+            noise ε, the (B, k) actions tanh(μ + σ ε) and their (B,) log-probabilities
+        """
+        actor = self.actor
+        if self._n_updates % self.centre_interval == 0:
+            actor.grow(obs, 1)
+        gram = actor.gram(obs) if actor.n_centres else None
+        noise, actions, log_prob = actor.sample(obs, rng, actor.mean(obs, gram), gram)
+        return gram, noise, actions, log_prob
 
     def _actor_step(
         self,
