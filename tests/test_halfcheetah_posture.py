@@ -1,31 +1,18 @@
 """benchmarks/halfcheetah_posture.py: the posture of HalfCheetah-v5 states, and the script on a saved model."""
 
-import importlib.util
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmark_scripts import BENCHMARKS, load_benchmark
 from stable_baselines3 import SAC
 
-BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 SCRIPT = BENCHMARKS / "halfcheetah_posture.py"
 
 
-def load_script():
-    sys.path.insert(0, str(BENCHMARKS))  # the script imports its sibling rkhs_sac_coverage, as when run
-    try:
-        spec = importlib.util.spec_from_file_location("halfcheetah_posture", SCRIPT)
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(BENCHMARKS))
-    return module
-
-
 def test_posture_counts_upside_down_states_by_the_pitch_unwrapped():
-    script = load_script()
+    script = load_benchmark("halfcheetah_posture")
     states = np.zeros((8, 17))
     # upright, tilted, on its back either way round, and a full turn (upright again)
     states[:, 1] = [0.0, 0.4, -1.2, np.pi, -np.pi + 0.1, 2 * np.pi, 3.0, 1.0]

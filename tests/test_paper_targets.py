@@ -1,17 +1,15 @@
 """The paper targets' verdicts: the IQM of each target's statistic over the seeds and 80% of the seeds."""
 
 import csv
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmark_scripts import load_benchmark
 
 from sb3_rkhs.experiments.configs import run_label, short_name
 from sb3_rkhs.experiments.runner import COLUMNS
 
-BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 TOY = "rkhs/Toy-v0"
 PENDULUM = "rkhs/PendulumSwingup-v0"
 QUADCOPTER = "rkhs/Quadcopter-v0"
@@ -19,15 +17,7 @@ QUADCOPTER = "rkhs/Quadcopter-v0"
 
 @pytest.fixture(scope="module")
 def targets():
-    sys.path.insert(0, str(BENCHMARKS))  # as when the script runs: its folder is on the path
-    try:
-        spec = importlib.util.spec_from_file_location("paper_targets", BENCHMARKS / "paper_targets.py")
-        assert spec is not None and spec.loader is not None
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(BENCHMARKS))
-    return module
+    return load_benchmark("paper_targets")
 
 
 def write_run(results: Path, env_id: str, algo: str, seed: int, curve: list[tuple[int, float, float]]) -> None:

@@ -1,31 +1,15 @@
 """benchmarks/rkhs_sac_capacity.py: imitating a teacher with RKHSSAC's function class."""
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 import torch as th
+from benchmark_scripts import load_benchmark
 
 from sb3_rkhs import RKHSSAC
 
-BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 PENDULUM = "Pendulum-v1"
 
-
-def load_script():
-    sys.path.insert(0, str(BENCHMARKS))  # the script imports its sibling rkhs_sac_coverage, as when run
-    try:
-        spec = importlib.util.spec_from_file_location("rkhs_sac_capacity", BENCHMARKS / "rkhs_sac_capacity.py")
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(BENCHMARKS))
-    return module
-
-
-script = load_script()
+script = load_benchmark("rkhs_sac_capacity")
 
 
 @pytest.fixture(scope="module")

@@ -1,23 +1,15 @@
 """benchmarks/rkhs_sac_coverage.py: a trained RKHSSAC actor's dictionary reach, against brute force."""
 
-import importlib.util
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmark_scripts import BENCHMARKS, load_benchmark
 
 from sb3_rkhs import RKHSSAC
 
-SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "rkhs_sac_coverage.py"
-
-
-def load_script():
-    spec = importlib.util.spec_from_file_location("rkhs_sac_coverage", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+SCRIPT = BENCHMARKS / "rkhs_sac_coverage.py"
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +22,7 @@ def trained(tmp_path_factory):
 
 
 def test_coverage_matches_brute_force(trained):
-    script = load_script()
+    script = load_benchmark("rkhs_sac_coverage")
     model, _ = trained
     actor = model.actor
     rng = np.random.default_rng(0)
@@ -55,7 +47,7 @@ def test_coverage_matches_brute_force(trained):
 
 
 def test_coverage_refuses_an_untrained_actor():
-    script = load_script()
+    script = load_benchmark("rkhs_sac_coverage")
     model = RKHSSAC("RKHSSACPolicy", "Pendulum-v1", seed=0)
     with pytest.raises(ValueError, match="at least 2 centres"):
         script.coverage(model.actor, np.zeros((4, 3)))

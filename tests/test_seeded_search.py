@@ -1,25 +1,19 @@
 """The seeded Optuna search's plumbing: the entry as the first trial, sampled values merged into the entry."""
 
-import importlib.util
 import json
-from pathlib import Path
 
 import optuna
 import pytest
+from benchmark_scripts import load_benchmark
 
 from sb3_rkhs.experiments.configs import default_config_dir, parse_python_kwargs, resolve_config
 
-BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 MOUNTAINCAR = "rkhs/MountainCar-v0"
 
 
 @pytest.fixture(scope="module")
 def search():
-    spec = importlib.util.spec_from_file_location("seeded_search", BENCHMARKS / "seeded_search.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("seeded_search")
 
 
 @pytest.fixture()

@@ -1,21 +1,13 @@
 """The suite benchmark's verdicts: the IQM, the share of seeds that meet a target, and the wall-time rule."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
-
-SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "suite_targets.py"
+from benchmark_scripts import load_benchmark
 
 
 @pytest.fixture(scope="module")
 def suite():
-    spec = importlib.util.spec_from_file_location("suite_targets", SCRIPT)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("suite_targets")
 
 
 def test_seeds_needed_is_eight_of_ten_rounded_up(suite):
