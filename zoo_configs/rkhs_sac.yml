@@ -5,9 +5,10 @@
 # RKHSSAC constructor (see its docstring and docs/rkhs_sac.md); policy_kwargs holds the actor's
 # kernel, bandwidth_scale, linear, sigma_init and state_dependent_std and the critics' net_arch.
 # These entries run the constructor's defaults at the budgets of the targets in docs/rkhs_sac.md,
-# except rkhs/PendulumSwingup-v0's (tuned; its comment says how); -optimize samples gamma, the
-# critics' and the actor's steps, the dictionary's budget and growth, the minibatch, the warm-up,
-# the bandwidth scale, sigma_init, state_dependent_std and refresh_interval (sb3_rkhs/hyperparams.py).
+# except rkhs/PendulumSwingup-v0's (tuned) and HalfCheetah-v5's (a longer warm-up); their comments
+# say why. -optimize samples gamma, the critics' and the actor's steps, the dictionary's budget and
+# growth, the minibatch, the warm-up, the bandwidth scale, sigma_init, state_dependent_std and
+# refresh_interval (sb3_rkhs/hyperparams.py).
 
 Pendulum-v1:
   n_timesteps: 10000
@@ -42,9 +43,17 @@ InvertedDoublePendulum-v5:
   n_timesteps: 50000
   policy: 'RKHSSACPolicy'
 
+# A 10,000-step warm-up of random actions, rl_zoo3's own SAC setting for the MuJoCo tasks
+# (hyperparams/sac.yml, HalfCheetah-v4 and the others). With the constructor's 100 most runs
+# learn to run on the cheetah's back: 8 of 10 seeds are upside down after 40k steps
+# (benchmarks/halfcheetah_flip_screen.py), and seeds 0-2 end at 1252.2, 1472.1, 3913.8 at 100k.
+# With this entry none of seeds 0-7 is on its back at 40k, and seeds 0-2 end at 4976.9, 4272.2,
+# 4450.7 at 100k (median 4450.7; SB3's SAC defaults on the same seeds: 1112.5, 4392.5, 4204.4;
+# benchmarks/results/rkhs_sac/halfcheetah_ls10k). The other tasks' targets hold with 100.
 HalfCheetah-v5:
   n_timesteps: 100000
   policy: 'RKHSSACPolicy'
+  learning_starts: 10000
 
 Hopper-v5:
   n_timesteps: 100000
