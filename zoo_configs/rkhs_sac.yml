@@ -47,7 +47,7 @@ InvertedDoublePendulum-v5:
 # (hyperparams/sac.yml, HalfCheetah-v4 and the others). With the constructor's 100 most runs
 # learn to run on the cheetah's back: 8 of 10 seeds are upside down after 40k steps
 # (benchmarks/halfcheetah_flip_screen.py), and seeds 0-2 end at 1252.2, 1472.1, 3913.8 at 100k.
-# With this entry none of seeds 0-7 is on its back at 40k, and seeds 0-2 end at 4976.9, 4272.2,
+# With this entry none of seeds 0-9 is on its back at 40k, and seeds 0-2 end at 4976.9, 4272.2,
 # 4450.7 at 100k (median 4450.7; SB3's SAC defaults on the same seeds: 1112.5, 4392.5, 4204.4;
 # benchmarks/results/rkhs_sac/halfcheetah_ls10k). The other tasks' targets hold with 100.
 HalfCheetah-v5:
