@@ -106,6 +106,7 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         "target_kl": float(sampled["target_kl"]),
         "sigma_lr": float(sampled["sigma_lr"]),
         "max_centres": int(sampled["max_centres"]),
+        **({"value_batches": int(sampled["value_batches"])} if "value_batches" in sampled else {}),
     }
 
 
@@ -114,7 +115,8 @@ def sample_rkhs_ac_params(
 ) -> dict[str, Any]:
     """Sample the hyperparameters of RKHSActorCritic's trust-region learner: γ, GAE's λ, the batch
     (env steps per env), the epochs per batch, the KL of each natural step and of the trust
-    region, σ₀ and the step on log σ, the bandwidth scale and the centre budget. The ranges are
+    region, σ₀ and the step on log σ, the bandwidth scale, the centre budget and how many batches the
+    value function is fitted on. The ranges are
     centred on the constructor's defaults, which were chosen on a continuous-control suite.
 
     :param trial: the Optuna trial
@@ -134,6 +136,7 @@ def sample_rkhs_ac_params(
         "sigma_lr": trial.suggest_float("sigma_lr", 0.02, 1.0, log=True),
         "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
         "max_centres": trial.suggest_categorical("max_centres", [100, 200, 400, 800]),
+        "value_batches": trial.suggest_categorical("value_batches", [1, 2, 4]),
     }
     trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
     return convert_rkhs_ac_params(sampled)

@@ -15,6 +15,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.env_util import make_vec_env
 
 from sb3_rkhs import PaperRKHSActorCritic, RKHSActorCritic
+from sb3_rkhs.common.advantages import GAEEstimator
 from sb3_rkhs.common.collectors import StepCollector
 from sb3_rkhs.common.critic import fit_value_function, standardised_features
 from sb3_rkhs.common.rollout import EpisodeBatch, gae_advantages
@@ -222,6 +223,42 @@ def test_value_function_is_the_subset_of_regressors_ridge_solution():
     theta = np.linalg.solve(phi.T @ phi / 60 + 1e-2 * penalty, phi.T @ t / 60)
     np.testing.assert_allclose(value(X), y.mean() + y.std() * phi @ theta, rtol=1e-5, atol=1e-6)
     assert 0.8 < r2 <= 1.0
+
+
+@pytest.mark.parametrize("value_batches", [1, 2, 3])
+def test_the_value_function_is_fitted_on_the_latest_batches_lambda_returns(value_batches):
+    """Each fit's V is the ridge fit on the λ-returns of the last ``value_batches`` batches (oldest
+    first, each with the targets of its own call), and the history it hands on holds just those."""
+    kernel = ScalarKernel("rbf", np.array([0.8]))
+    estimator = GAEEstimator(0.9, 0.8, 12, 1e-3, True, False, value_batches)
+    rng = np.random.default_rng(4)
+    value, history, seen = None, (), []
+    for k, lengths in enumerate([[7, 5], [6, 9], [4, 8], [10, 3]]):
+        batch = segments(lengths, [True, False])
+        batch = EpisodeBatch(**{**batch.__dict__, "observations": batch.observations + 0.37 * k})
+        before = value
+        draw = copy.deepcopy(rng)
+        fit, value, history = estimator.fit(batch, value, kernel, rng, history)
+        values = np.zeros(batch.n_steps) if before is None else before(batch.observations)
+        bootstrap = np.zeros(2) if before is None else before(batch.final_observations)
+        advantages, targets = gae_advantages(batch, values, bootstrap, 0.9, 0.8)
+        np.testing.assert_allclose(fit.advantages, advantages, rtol=1e-12)
+        seen.append((batch.observations, targets))
+        kept = seen[-value_batches:]
+        assert len(history) == len(kept)
+        X = np.concatenate([o for o, _ in kept])
+        y = np.concatenate([t for _, t in kept])
+        expected, _ = fit_value_function(kernel, X, y, 12, 1e-3, draw)
+        np.testing.assert_array_equal(value.centres, expected.centres)
+        np.testing.assert_allclose(value(X), expected(X), rtol=1e-10, atol=1e-10)
+        for part, (o, t) in zip(history, kept, strict=True):
+            np.testing.assert_array_equal(part.observations, o)
+            np.testing.assert_allclose(part.targets, t, rtol=1e-12)
+
+
+def test_value_batches_must_be_a_positive_integer():
+    with pytest.raises(ValueError, match="value_batches must be an integer >= 1"):
+        RKHSActorCritic("RKHSPolicy", TOY, value_batches=0)
 
 
 # ---------------------------------------------------------------------------------------- the natural step

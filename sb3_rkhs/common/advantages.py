@@ -4,7 +4,7 @@
   regressed jointly by a kernel baseline V and the compatible critic Â (ridge or matching
   pursuit), with the baseline kept to bootstrap the next batch's truncated episodes.
 - :class:`GAEEstimator` is PPO's: GAE(λ) advantages from a kernel value function fitted on its own
-  (the previous batch's), refitted on this batch's λ-returns.
+  (the previous batch's), refitted on the λ-returns of this batch and of the few batches before it.
 """
 
 from collections.abc import Callable
@@ -162,16 +162,36 @@ class ReturnsCritic:
         return CriticFit(advantages, values, weights, sub.value_mean, sub.r2, sub.n_atoms)
 
 
+@dataclass(frozen=True)
+class ValueTargets:
+    """One batch's states and the λ-returns computed for them: what a later value fit reuses.
+
+    :param observations: (N, d) states
+    :param targets: (N,) their λ-returns
+    """
+
+    observations: np.ndarray
+    targets: np.ndarray
+
+
 class GAEEstimator:
     """GAE(λ) advantages from a kernel value function fitted on its own (subset of regressors plus a linear part).
 
+    The value function is refitted on each batch's λ-returns together with those of the
+    ``value_batches − 1`` batches before it, their targets as they were computed then. A fit on one
+    batch of a few episodes forgets every state the policy left behind, and its errors on the next
+    batch's states, where the advantages are read, are the advantages' noise; PPO's value network
+    keeps that memory by starting each fit from the last one. The older targets lag the policy by a
+    few trust-region steps (each within ``target_kl``), a bias that is small beside that noise.
+
     :param gamma: discount factor
     :param gae_lambda: λ of GAE
-    :param value_centres: the value function's centres, drawn from the batch's states
+    :param value_centres: the value function's centres, drawn from the fitted states
     :param value_ridge: its ridge, relative to the standardised targets
     :param bootstrap_truncated: bootstrap whole episodes cut by a time limit with V (batches of env
         steps mark the time limits they see as ends or not when they collect them)
     :param whole_episodes: whether the batches are whole episodes
+    :param value_batches: how many of the latest batches (this one included) the value function is fitted on
     """
 
     def __init__(
@@ -182,6 +202,7 @@ class GAEEstimator:
         value_ridge: float,
         bootstrap_truncated: bool,
         whole_episodes: bool,
+        value_batches: int = 1,
     ) -> None:
         self.gamma = gamma
         self.gae_lambda = check_real("gae_lambda", gae_lambda, 0.0, 1.0)
@@ -189,6 +210,7 @@ class GAEEstimator:
         self.value_ridge = check_positive("value_ridge", value_ridge)
         self.bootstrap_truncated = bootstrap_truncated
         self.whole_episodes = whole_episodes
+        self.value_batches = check_int("value_batches", value_batches, 1)
 
     def fit(
         self,
@@ -196,14 +218,17 @@ class GAEEstimator:
         value: KernelValueFunction | None,
         kernel: ScalarKernel,
         rng: np.random.Generator,
-    ) -> tuple[CriticFit, KernelValueFunction]:
-        """GAE(λ) advantages from the previous value function, then V refitted on this batch's λ-returns.
+        history: tuple[ValueTargets, ...] = (),
+    ) -> tuple[CriticFit, KernelValueFunction, tuple[ValueTargets, ...]]:
+        """GAE(λ) advantages from the previous value function, then V refitted on the latest batches' λ-returns.
 
         :param batch: the iteration's batch
         :param value: the previous batch's value function (None before the first)
         :param kernel: the state kernel of the new value function
         :param rng: generator of the centres' draw
-        :return: the advantages (as a fit without compatible weights), and the new value function
+        :param history: the earlier batches' states and λ-returns, oldest first (what the last call returned)
+        :return: the advantages (as a fit without compatible weights), the new value function, and the
+            states and λ-returns it was fitted on (at most ``value_batches`` batches, oldest first)
         """
         obs = batch.observations
         values = np.zeros(batch.n_steps) if value is None else value(obs)
@@ -211,7 +236,10 @@ class GAEEstimator:
         if self.whole_episodes and not self.bootstrap_truncated:  # whole episodes: their time limit is the end
             bootstrap = np.zeros(batch.n_episodes)
         advantages, targets = gae_advantages(batch, values, bootstrap, self.gamma, self.gae_lambda)
-        new_value, r2 = fit_value_function(kernel, obs, targets, self.value_centres, self.value_ridge, rng)
+        fitted = (*history, ValueTargets(obs, targets))[-self.value_batches :]
+        fit_obs = np.concatenate([part.observations for part in fitted]) if len(fitted) > 1 else obs
+        fit_targets = np.concatenate([part.targets for part in fitted]) if len(fitted) > 1 else targets
+        new_value, r2 = fit_value_function(kernel, fit_obs, fit_targets, self.value_centres, self.value_ridge, rng)
         n_atoms = new_value.centres.shape[0]
         fit = CriticFit(advantages, values, np.zeros(batch.n_steps), float(np.mean(targets)), r2, n_atoms)
-        return fit, new_value
+        return fit, new_value, fitted

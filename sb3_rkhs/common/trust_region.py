@@ -19,7 +19,7 @@ from scipy.linalg import cho_factor, cho_solve
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.type_aliases import Schedule
 
-from sb3_rkhs.common.advantages import GAEEstimator
+from sb3_rkhs.common.advantages import GAEEstimator, ValueTargets
 from sb3_rkhs.common.base import BaseKernelActorCritic
 from sb3_rkhs.common.collectors import EpisodeCollector, StepCollector
 from sb3_rkhs.common.constants import SCALE_EPS
@@ -66,6 +66,13 @@ TRUST_REGION: tuple[Hyperparameter, ...] = (
         int,
     ),
     Hyperparameter("value_ridge", 1e-3, "ridge of the value function, relative to the standardised targets", float),
+    Hyperparameter(
+        "value_batches",
+        1,
+        "the value function is fitted on the λ-returns of this many of the latest batches, this one and the ones "
+        "before it (their targets as computed then); 1: this batch's alone",
+        int,
+    ),
     Hyperparameter("n_epochs", 10, "the most natural steps per batch", int),
     Hyperparameter(
         "step_kl",
@@ -190,6 +197,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
     normalize_advantage: bool
     value_centres: int
     value_ridge: float
+    value_batches: int
     n_epochs: int
     step_kl: float
     target_kl: float
@@ -200,8 +208,10 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
     bootstrap_truncated: bool
 
     def _init_state(self) -> None:
-        """The value function fitted on the previous batch (GAE's V)."""
+        """The value function fitted on the previous batches (GAE's V), and the states and λ-returns it was
+        fitted on (the next fit reuses them)."""
         self._value_function: KernelValueFunction | None = None
+        self._value_history: tuple[ValueTargets, ...] = ()
 
     def _validate_hyperparameters(self) -> None:
         super()._validate_hyperparameters()
@@ -232,7 +242,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
             self._collector = StepCollector(self.n_steps, self.bootstrap_truncated)
         self._estimator = GAEEstimator(
             self.gamma, self.gae_lambda, self.value_centres, self.value_ridge, self.bootstrap_truncated,
-            self._collector.whole_episodes,
+            self._collector.whole_episodes, self.value_batches,
         )  # fmt: skip
         self._clip_range = as_schedule(self.clip_range, "clip_range")
         if not self._clip_range(1.0) >= 0:  # 0 is accepted: rl_zoo3's enjoy loads models with clip_range 0
@@ -245,8 +255,8 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         """GAE(λ) advantages, then the natural steps in the trust region (a pure update: no env step)."""
         self._prepare_policy(batch)
         assert self._rng is not None
-        fit, self._value_function = self._estimator.fit(
-            batch, self._value_function, self.policy.resolved_state_kernel(), self._rng
+        fit, self._value_function, self._value_history = self._estimator.fit(
+            batch, self._value_function, self.policy.resolved_state_kernel(), self._rng, self._value_history
         )
         self.policy.value_function = self._value_function
         direction = self._trust_region_update(batch, fit.advantages)
