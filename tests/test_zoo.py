@@ -38,6 +38,7 @@ SAMPLED = {
     "sigma_lr",
     "bandwidth_scale",
     "max_centres",
+    "value_batches",
 }
 
 
