@@ -4,6 +4,7 @@ regression and the KL step, backward elimination, the linear part's statistics, 
 setting reproducing its Toy curve number for number."""
 
 import copy
+import dataclasses
 
 import gymnasium as gym
 import numpy as np
@@ -235,7 +236,7 @@ def test_the_value_function_is_fitted_on_the_latest_batches_lambda_returns(value
     value, history, seen = None, (), []
     for k, lengths in enumerate([[7, 5], [6, 9], [4, 8], [10, 3]]):
         batch = segments(lengths, [True, False])
-        batch = EpisodeBatch(**{**batch.__dict__, "observations": batch.observations + 0.37 * k})
+        batch = dataclasses.replace(batch, observations=batch.observations + 0.37 * k)
         before = value
         draw = copy.deepcopy(rng)
         fit, value, history = estimator.fit(batch, value, kernel, rng, history)

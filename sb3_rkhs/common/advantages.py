@@ -237,8 +237,8 @@ class GAEEstimator:
             bootstrap = np.zeros(batch.n_episodes)
         advantages, targets = gae_advantages(batch, values, bootstrap, self.gamma, self.gae_lambda)
         fitted = (*history, ValueTargets(obs, targets))[-self.value_batches :]
-        fit_obs = np.concatenate([part.observations for part in fitted]) if len(fitted) > 1 else obs
-        fit_targets = np.concatenate([part.targets for part in fitted]) if len(fitted) > 1 else targets
+        fit_obs = np.concatenate([part.observations for part in fitted])
+        fit_targets = np.concatenate([part.targets for part in fitted])
         new_value, r2 = fit_value_function(kernel, fit_obs, fit_targets, self.value_centres, self.value_ridge, rng)
         n_atoms = new_value.centres.shape[0]
         fit = CriticFit(advantages, values, np.zeros(batch.n_steps), float(np.mean(targets)), r2, n_atoms)
