@@ -107,6 +107,11 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         "sigma_lr": float(sampled["sigma_lr"]),
         "max_centres": int(sampled["max_centres"]),
         **({"value_batches": int(sampled["value_batches"])} if "value_batches" in sampled else {}),
+        **(
+            {"advantage_scale_decay": float(sampled["advantage_scale_decay"])}
+            if "advantage_scale_decay" in sampled
+            else {}
+        ),
     }
 
 
@@ -137,6 +142,7 @@ def sample_rkhs_ac_params(
         "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
         "max_centres": trial.suggest_categorical("max_centres", [100, 200, 400, 800]),
         "value_batches": trial.suggest_categorical("value_batches", [1, 2, 4]),
+        "advantage_scale_decay": trial.suggest_categorical("advantage_scale_decay", [0.0, 0.9, 0.97, 0.99]),
     }
     trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
     return convert_rkhs_ac_params(sampled)

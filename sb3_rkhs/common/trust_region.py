@@ -55,8 +55,20 @@ TRUST_REGION: tuple[Hyperparameter, ...] = (
     Hyperparameter(
         "normalize_advantage",
         True,
-        "scale the advantages to zero mean and unit variance over the batch before the steps",
+        "centre the advantages on the batch's mean and divide them by their scale (see "
+        "``advantage_scale_decay``) before the steps",
         bool,
+    ),
+    Hyperparameter(
+        "advantage_scale_decay",
+        0.0,
+        "the advantages' scale is the largest standard deviation of the recent batches, each decayed by this "
+        "factor per batch since: s_k = max(std_k, ρ s_{k-1}); 0: this batch's own standard deviation, as PPO "
+        "normalises. The mean's steps have a fixed KL, so the scale sets σ's step alone: with ρ > 0 a batch "
+        "whose returns vary little (the action cost of a policy that has not reached the reward yet, or no "
+        "longer does) narrows σ less after batches that found reward",
+        float,
+        ("normalize_advantage", (True,)),
     ),
     Hyperparameter(
         "value_centres",
@@ -146,6 +158,17 @@ class NaturalRegression:
         return cho_solve(self._factor, targets, check_finite=False)
 
 
+def advantage_scale(std: float, previous: float, decay: float) -> float:
+    """The advantages' running scale: s_k = max(std_k, ρ s_{k-1}), i.e. max over the batches j ≤ k of
+    ρ^(k-j) std_j; ρ = 0 gives this batch's standard deviation.
+
+    :param std: this batch's standard deviation of the advantages
+    :param previous: the scale after the previous batch (0 before the first)
+    :param decay: ρ in [0, 1)
+    """
+    return max(std, decay * previous)
+
+
 def kl_step(delta: np.ndarray, sigma: np.ndarray, step_kl: float) -> float | None:
     """The step η along a change of the mean Δ whose KL is ``step_kl``: ½ η² E‖Δ / σ‖² = step_kl
     (exact for Gaussians with a fixed σ); None when Δ is zero.
@@ -195,6 +218,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
     n_episodes: int | None
     gae_lambda: float
     normalize_advantage: bool
+    advantage_scale_decay: float
     value_centres: int
     value_ridge: float
     value_batches: int
@@ -208,10 +232,11 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
     bootstrap_truncated: bool
 
     def _init_state(self) -> None:
-        """The value function fitted on the previous batches (GAE's V), and the states and λ-returns it was
-        fitted on (the next fit reuses them)."""
+        """The value function fitted on the previous batches (GAE's V), the states and λ-returns it was
+        fitted on (the next fit reuses them), and the advantages' running scale (0 before the first batch)."""
         self._value_function: KernelValueFunction | None = None
         self._value_history: tuple[ValueTargets, ...] = ()
+        self._advantage_scale = 0.0
 
     def _validate_hyperparameters(self) -> None:
         super()._validate_hyperparameters()
@@ -229,6 +254,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         check_positive("grad_ridge", self.grad_ridge)
         check_positive("sigma_min", self.sigma_min, "a positive fraction of the action half-range")
         check_real("sigma_lr", self.sigma_lr, 0.0, expected="non-negative and finite")
+        check_real("advantage_scale_decay", self.advantage_scale_decay, 0.0, 1.0, high_open=True)
         for name in ("bootstrap_truncated", "normalize_advantage"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
@@ -259,11 +285,26 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
             batch, self._value_function, self.policy.resolved_state_kernel(), self._rng, self._value_history
         )
         self.policy.value_function = self._value_function
-        direction = self._trust_region_update(batch, fit.advantages)
+        direction = self._trust_region_update(batch, self._scaled_advantages(fit.advantages))
         self._n_iterations += 1
         self._log_batch(batch, fit)
         self._log_update(direction)
         return True
+
+    def _scaled_advantages(self, advantages: np.ndarray) -> np.ndarray:
+        """The advantages centred on their mean and divided by the running scale (updated here), or as
+        they are without ``normalize_advantage``.
+
+        :param advantages: (N,) the batch's advantages
+        """
+        if not self.normalize_advantage:
+            return advantages
+        self._advantage_scale = advantage_scale(
+            float(np.std(advantages)), self._advantage_scale, self.advantage_scale_decay
+        )
+        self.logger.record("train/advantage_scale", self._advantage_scale)
+        scale = self._advantage_scale if self._advantage_scale > SCALE_EPS else 1.0
+        return (advantages - np.mean(advantages)) / scale
 
     # ----------------------------------------------------------------- the representation's hooks
     @abstractmethod
@@ -302,15 +343,11 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         log σ takes the natural step ``sigma_lr`` · E[w (z² − 1)] / 2 (its Fisher information is 2).
 
         :param batch: the iteration's batch
-        :param advantages: (N,) the advantages of its steps
+        :param advantages: (N,) the advantages of its steps, as the steps use them (centred and scaled)
         :return: the total step, as a direction of the representation
         """
         policy = self.policy
         obs, actions = batch.observations, batch.actions
-        scaled = advantages
-        if self.normalize_advantage:
-            std = float(np.std(advantages))
-            scaled = (advantages - np.mean(advantages)) / (std if std > SCALE_EPS else 1.0)
         basis = self._increment_basis(batch)
         phi = basis.features
         regression = NaturalRegression(phi, basis.penalty, self.grad_ridge)
@@ -326,7 +363,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
             sigma = np.exp(log_sigma)
             z = (actions - mean) / sigma
             log_ratio = gaussian_log_density(z, log_sigma) - log_prob_old
-            weights, clipped = clipped_weights(np.exp(log_ratio), scaled, clip)
+            weights, clipped = clipped_weights(np.exp(log_ratio), advantages, clip)
             coefficients = regression.coefficients(weights, actions - mean)
             delta = phi @ coefficients
             eta = kl_step(delta, sigma, self.step_kl)
