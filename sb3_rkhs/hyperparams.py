@@ -107,11 +107,7 @@ def convert_rkhs_ac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         "sigma_lr": float(sampled["sigma_lr"]),
         "max_centres": int(sampled["max_centres"]),
         **({"value_batches": int(sampled["value_batches"])} if "value_batches" in sampled else {}),
-        **(
-            {"advantage_scale_decay": float(sampled["advantage_scale_decay"])}
-            if "advantage_scale_decay" in sampled
-            else {}
-        ),
+        **({"advantage_scale": str(sampled["advantage_scale"])} if "advantage_scale" in sampled else {}),
     }
 
 
@@ -130,7 +126,7 @@ def sample_rkhs_ac_params(
     :param additional_args: rl_zoo3's extra arguments (unused; they concern HER replay buffers)
     :return: keyword arguments for the constructor
     """
-    sampled = {
+    sampled: dict[str, Any] = {
         "one_minus_gamma": trial.suggest_float("one_minus_gamma", 0.002, 0.1, log=True),
         "gae_lambda": trial.suggest_categorical("gae_lambda", [0.8, 0.9, 0.95, 0.98, 1.0]),
         "n_steps": trial.suggest_categorical("n_steps", [128, 256, 512, 1024, 2048]),
@@ -142,7 +138,7 @@ def sample_rkhs_ac_params(
         "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
         "max_centres": trial.suggest_categorical("max_centres", [100, 200, 400, 800]),
         "value_batches": trial.suggest_categorical("value_batches", [1, 2, 4]),
-        "advantage_scale_decay": trial.suggest_categorical("advantage_scale_decay", [0.0, 0.9, 0.97, 0.99]),
+        "advantage_scale": trial.suggest_categorical("advantage_scale", ["batch", "running"]),
     }
     trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
     return convert_rkhs_ac_params(sampled)

@@ -21,8 +21,9 @@ from sb3_rkhs.common.collectors import StepCollector
 from sb3_rkhs.common.critic import fit_value_function, standardised_features
 from sb3_rkhs.common.rollout import EpisodeBatch, gae_advantages
 from sb3_rkhs.common.trust_region import (
+    ADVANTAGE_SCALES,
+    AdvantageMoments,
     NaturalRegression,
-    advantage_scale,
     clipped_weights,
     gaussian_kl,
     kl_step,
@@ -269,16 +270,14 @@ def test_value_batches_must_be_a_positive_integer():
 
 
 # ---------------------------------------------------------------------------------------- the advantages' scale
-def test_the_advantage_scale_is_the_decayed_maximum_of_the_batch_deviations():
-    """s_k = max(std_k, ρ s_{k-1}) against its closed form max_{j ≤ k} ρ^(k-j) std_j; ρ = 0 is std_k."""
+def test_the_running_scale_is_the_root_mean_square_of_the_batch_deviations():
     stds = np.random.default_rng(6).lognormal(size=12)
-    for decay in (0.0, 0.5, 0.97):
-        scale = 0.0
-        for k, std in enumerate(stds):
-            scale = advantage_scale(float(std), scale, decay)
-            assert scale == pytest.approx(max(decay ** (k - j) * stds[j] for j in range(k + 1)), rel=1e-12)
-            if decay == 0.0:
-                assert scale == std
+    moments = AdvantageMoments()
+    assert moments.scale == 0.0
+    for k, std in enumerate(stds):
+        moments = moments.add(float(std))
+        assert moments.n_batches == k + 1
+        assert moments.scale == pytest.approx(np.sqrt(np.mean(stds[: k + 1] ** 2)), rel=1e-12)
 
 
 def _record_the_updates(model: RKHSActorCritic) -> tuple[list[np.ndarray], list[np.ndarray]]:
@@ -301,20 +300,19 @@ def _record_the_updates(model: RKHSActorCritic) -> tuple[list[np.ndarray], list[
     return estimated, received
 
 
-def test_the_steps_receive_the_advantages_centred_and_divided_by_the_running_scale():
-    decay = 0.95
-    model = RKHSActorCritic("RKHSPolicy", TOY, n_steps=80, seed=0, advantage_scale_decay=decay)
+@pytest.mark.parametrize("scale", ["batch", "running"])
+def test_the_steps_receive_the_advantages_centred_and_divided_by_their_scale(scale):
+    model = RKHSActorCritic("RKHSPolicy", TOY, n_steps=80, seed=0, advantage_scale=scale)
     estimated, received = _record_the_updates(model)
     model.learn(8 * 80)
     assert len(estimated) == len(received) == 8
-    stds = [float(np.std(a)) for a in estimated]
-    held = 0
+    stds = np.array([np.std(a) for a in estimated])
+    differs = 0
     for k, (a, r) in enumerate(zip(estimated, received, strict=True)):
-        scale = max(decay ** (k - j) * stds[j] for j in range(k + 1))
-        held += scale > stds[k]
-        np.testing.assert_allclose(r, (a - a.mean()) / scale, rtol=1e-12, atol=1e-15)
-    assert held > 0  # some batch's advantages varied less than an earlier batch's, decayed
-    assert model._advantage_scale == pytest.approx(max(decay ** (7 - j) * stds[j] for j in range(8)), rel=1e-12)
+        expected = stds[k] if scale == "batch" else np.sqrt(np.mean(stds[: k + 1] ** 2))
+        differs += not np.isclose(expected, stds[k], rtol=1e-3)
+        np.testing.assert_allclose(r, (a - a.mean()) / expected, rtol=1e-12, atol=1e-15)
+    assert differs == (0 if scale == "batch" else 7)  # the batches' deviations differ, so the scales do
 
 
 def test_without_normalisation_the_steps_receive_the_advantages_as_estimated():
@@ -327,37 +325,32 @@ def test_without_normalisation_the_steps_receive_the_advantages_as_estimated():
 
 def test_the_scale_sets_sigmas_step_alone():
     """The mean's steps have a fixed KL, so they do not depend on the advantages' scale: with σ held
-    (sigma_lr = 0) a running scale learns the same mean as the batch's own scale, although the two
-    scales differ; with σ learnt, σ's steps differ."""
+    (sigma_lr = 0) the running scale learns the same mean as the batch's own; with σ learnt, σ's
+    steps differ."""
     obs = np.linspace(-4.0, 4.0, 33, dtype=np.float32)[:, None]
-    means, sigmas, scales = {}, {}, {}
+    means, sigmas = {}, {}
     for sigma_lr in (0.0, 0.2):
-        for decay in (0.0, 0.95):
-            model = RKHSActorCritic(
-                "RKHSPolicy", TOY, n_steps=80, seed=0, sigma_lr=sigma_lr, advantage_scale_decay=decay
-            )
-            estimated, _ = _record_the_updates(model)
+        for scale in ADVANTAGE_SCALES:
+            model = RKHSActorCritic("RKHSPolicy", TOY, n_steps=80, seed=0, sigma_lr=sigma_lr, advantage_scale=scale)
             model.learn(6 * 80)
-            means[sigma_lr, decay], sigmas[sigma_lr, decay] = model.policy.mean(obs), model.policy.sigma
-            scales[sigma_lr, decay] = (model._advantage_scale, float(np.std(estimated[-1])))
-    assert scales[0.0, 0.95][0] > scales[0.0, 0.95][1]  # the running scale held above the last batch's
-    np.testing.assert_allclose(means[0.0, 0.95], means[0.0, 0.0], rtol=1e-9, atol=1e-9)
-    assert not np.allclose(sigmas[0.2, 0.95], sigmas[0.2, 0.0], rtol=1e-6, atol=0.0)
+            means[sigma_lr, scale], sigmas[sigma_lr, scale] = model.policy.mean(obs), model.policy.sigma
+    np.testing.assert_allclose(means[0.0, "running"], means[0.0, "batch"], rtol=1e-9, atol=1e-9)
+    assert not np.allclose(sigmas[0.2, "running"], sigmas[0.2, "batch"], rtol=1e-6, atol=0.0)
 
 
-def test_the_advantage_scale_decay_is_checked():
-    for bad in (1.0, -0.1, float("nan")):
-        with pytest.raises(ValueError, match="advantage_scale_decay"):
-            RKHSActorCritic("RKHSPolicy", TOY, advantage_scale_decay=bad)
-    with pytest.warns(UserWarning, match="advantage_scale_decay=0.9 changes nothing"):
-        RKHSActorCritic("RKHSPolicy", TOY, advantage_scale_decay=0.9, normalize_advantage=False)
+def test_the_advantage_scale_is_checked():
+    for bad in ("running_mean", 1.0, None):
+        with pytest.raises(ValueError, match="advantage_scale must be one of"):
+            RKHSActorCritic("RKHSPolicy", TOY, advantage_scale=bad)
+    with pytest.warns(UserWarning, match="advantage_scale='running' changes nothing"):
+        RKHSActorCritic("RKHSPolicy", TOY, advantage_scale="running", normalize_advantage=False)
 
 
 @pytest.mark.reproducibility
 def test_the_running_scale_and_the_value_history_are_saved_with_the_model(tmp_path):
     """Whole-episode batches: N steps, save, load, N more == 2N steps in one go, with both pieces of
     state between batches in use (the advantages' running scale and the value function's history)."""
-    kwargs = {"n_episodes": 4, "advantage_scale_decay": 0.9, "value_batches": 2, "seed": 5}
+    kwargs = {"n_episodes": 4, "advantage_scale": "running", "value_batches": 2, "seed": 5}
     n = 3 * 4 * H_TOY
     whole = RKHSActorCritic("RKHSPolicy", gym.make(TOY), **kwargs)
     whole.learn(2 * n)
@@ -365,11 +358,12 @@ def test_the_running_scale_and_the_value_history_are_saved_with_the_model(tmp_pa
     first.learn(n)
     first.save(tmp_path / "half.zip")
     second = RKHSActorCritic.load(tmp_path / "half.zip", env=gym.make(TOY))
-    assert second._advantage_scale == first._advantage_scale > 0
+    assert second._advantage_moments == first._advantage_moments
+    assert second._advantage_moments.n_batches == 3
     assert len(second._value_history) == 2
     second.learn(n, reset_num_timesteps=False)
     assert second.num_timesteps == whole.num_timesteps
-    assert second._advantage_scale == whole._advantage_scale
+    assert second._advantage_moments == whole._advantage_moments
     obs = np.linspace(-4.0, 4.0, 33, dtype=np.float32)[:, None]
     np.testing.assert_array_equal(second.policy.mean(obs), whole.policy.mean(obs))
     np.testing.assert_array_equal(second.policy.sigma, whole.policy.sigma)

@@ -39,7 +39,7 @@ SAMPLED = {
     "bandwidth_scale",
     "max_centres",
     "value_batches",
-    "advantage_scale_decay",
+    "advantage_scale",
 }
 
 

@@ -29,7 +29,10 @@ from sb3_rkhs.common.hyperparameters import BOOTSTRAP_TRUNCATED, GAMMA, N_EPISOD
 from sb3_rkhs.common.policies import BaseGaussianPolicy, gaussian_log_density
 from sb3_rkhs.common.rollout import EpisodeBatch
 from sb3_rkhs.common.schedules import as_schedule
-from sb3_rkhs.common.validation import check_int, check_positive, check_real
+from sb3_rkhs.common.validation import check_choice, check_int, check_positive, check_real
+
+#: what the advantages can be divided by (see the ``advantage_scale`` hyperparameter)
+ADVANTAGE_SCALES = ("batch", "running")
 
 #: added to the diagonal of the trust region's normal equations, relative to 1 (they are scaled to O(1))
 JITTER = 1e-10
@@ -56,18 +59,18 @@ TRUST_REGION: tuple[Hyperparameter, ...] = (
         "normalize_advantage",
         True,
         "centre the advantages on the batch's mean and divide them by their scale (see "
-        "``advantage_scale_decay``) before the steps",
+        "``advantage_scale``) before the steps",
         bool,
     ),
     Hyperparameter(
-        "advantage_scale_decay",
-        0.0,
-        "the advantages' scale is the largest standard deviation of the recent batches, each decayed by this "
-        "factor per batch since: s_k = max(std_k, ρ s_{k-1}); 0: this batch's own standard deviation, as PPO "
-        "normalises. The mean's steps have a fixed KL, so the scale sets σ's step alone: with ρ > 0 a batch "
-        "whose returns vary little (the action cost of a policy that has not reached the reward yet, or no "
-        "longer does) narrows σ less after batches that found reward",
-        float,
+        "advantage_scale",
+        "batch",
+        'what the advantages are divided by: ``"batch"``, this batch\'s standard deviation (as PPO normalises), '
+        'or ``"running"``, the root mean square of the standard deviations of every batch so far. The mean\'s '
+        'steps have a fixed KL, so the scale sets σ\'s step alone: with ``"running"`` a batch whose returns '
+        "vary less than the earlier batches' (the action cost of a policy that has not reached the reward yet, or "
+        "no longer does) moves σ less",
+        str,
         ("normalize_advantage", (True,)),
     ),
     Hyperparameter(
@@ -158,15 +161,26 @@ class NaturalRegression:
         return cho_solve(self._factor, targets, check_finite=False)
 
 
-def advantage_scale(std: float, previous: float, decay: float) -> float:
-    """The advantages' running scale: s_k = max(std_k, ρ s_{k-1}), i.e. max over the batches j ≤ k of
-    ρ^(k-j) std_j; ρ = 0 gives this batch's standard deviation.
+@dataclass(frozen=True)
+class AdvantageMoments:
+    """The running scale of the advantages: the root mean square of the batches' standard deviations.
 
-    :param std: this batch's standard deviation of the advantages
-    :param previous: the scale after the previous batch (0 before the first)
-    :param decay: ρ in [0, 1)
+    :param n_batches: the batches seen
+    :param mean_variance: the mean of their variances
     """
-    return max(std, decay * previous)
+
+    n_batches: int = 0
+    mean_variance: float = 0.0
+
+    def add(self, std: float) -> "AdvantageMoments":
+        """The moments with one more batch, of standard deviation ``std``."""
+        n = self.n_batches + 1
+        return AdvantageMoments(n, self.mean_variance + (std * std - self.mean_variance) / n)
+
+    @property
+    def scale(self) -> float:
+        """sqrt(mean_j std_j²) over the batches seen (0 before the first)."""
+        return float(np.sqrt(self.mean_variance))
 
 
 def kl_step(delta: np.ndarray, sigma: np.ndarray, step_kl: float) -> float | None:
@@ -218,7 +232,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
     n_episodes: int | None
     gae_lambda: float
     normalize_advantage: bool
-    advantage_scale_decay: float
+    advantage_scale: str
     value_centres: int
     value_ridge: float
     value_batches: int
@@ -233,10 +247,10 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
 
     def _init_state(self) -> None:
         """The value function fitted on the previous batches (GAE's V), the states and λ-returns it was
-        fitted on (the next fit reuses them), and the advantages' running scale (0 before the first batch)."""
+        fitted on (the next fit reuses them), and the running moments of the advantages' scale."""
         self._value_function: KernelValueFunction | None = None
         self._value_history: tuple[ValueTargets, ...] = ()
-        self._advantage_scale = 0.0
+        self._advantage_moments = AdvantageMoments()
 
     def _validate_hyperparameters(self) -> None:
         super()._validate_hyperparameters()
@@ -254,7 +268,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         check_positive("grad_ridge", self.grad_ridge)
         check_positive("sigma_min", self.sigma_min, "a positive fraction of the action half-range")
         check_real("sigma_lr", self.sigma_lr, 0.0, expected="non-negative and finite")
-        check_real("advantage_scale_decay", self.advantage_scale_decay, 0.0, 1.0, high_open=True)
+        check_choice("advantage_scale", self.advantage_scale, ADVANTAGE_SCALES)
         for name in ("bootstrap_truncated", "normalize_advantage"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
@@ -292,19 +306,18 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         return True
 
     def _scaled_advantages(self, advantages: np.ndarray) -> np.ndarray:
-        """The advantages centred on their mean and divided by the running scale (updated here), or as
-        they are without ``normalize_advantage``.
+        """The advantages centred on their mean and divided by their scale (the running moments are
+        updated here), or as they are without ``normalize_advantage``.
 
         :param advantages: (N,) the batch's advantages
         """
         if not self.normalize_advantage:
             return advantages
-        self._advantage_scale = advantage_scale(
-            float(np.std(advantages)), self._advantage_scale, self.advantage_scale_decay
-        )
-        self.logger.record("train/advantage_scale", self._advantage_scale)
-        scale = self._advantage_scale if self._advantage_scale > SCALE_EPS else 1.0
-        return (advantages - np.mean(advantages)) / scale
+        std = float(np.std(advantages))
+        self._advantage_moments = self._advantage_moments.add(std)
+        scale = self._advantage_moments.scale if self.advantage_scale == "running" else std
+        self.logger.record("train/advantage_scale", scale)
+        return (advantages - np.mean(advantages)) / (scale if scale > SCALE_EPS else 1.0)
 
     # ----------------------------------------------------------------- the representation's hooks
     @abstractmethod
