@@ -1,0 +1,3 @@
+Hopper-v5:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'

@@ -1,0 +1,6 @@
+Hopper-v5:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+  value_centres: 1000
+  value_ridge: 0.0001
+  value_batches: 2

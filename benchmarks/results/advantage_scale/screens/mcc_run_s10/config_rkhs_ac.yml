@@ -1,0 +1,3 @@
+MountainCarContinuous-v0:
+  n_timesteps: 50000
+  policy: 'RKHSPolicy'

@@ -1,0 +1,3 @@
+rkhs/Toy-v0:
+  n_timesteps: 10000
+  policy: 'RKHSPolicy'
