@@ -13,7 +13,6 @@ from scipy.linalg import cholesky, solve_triangular
 
 from sb3_rkhs import RKHSSAC
 from sb3_rkhs.rkhs_sac.policies import SQUASH_EPS, KernelActor
-from sb3_rkhs.rkhs_sac.rkhs_sac import auto_learning_starts
 
 PENDULUM = "Pendulum-v1"
 
@@ -263,39 +262,6 @@ def test_refresh_interval_refreshes_the_actor_and_restarts_its_adam_moments(tmp_
     assert RKHSSAC.load(tmp_path / "m.zip").refresh_interval == 40
     with pytest.raises(ValueError, match="refresh_interval must be an integer >= 0"):
         RKHSSAC("RKHSSACPolicy", PENDULUM, refresh_interval=-1)
-
-
-def test_auto_learning_starts_is_a_tenth_of_the_first_budget_within_its_bounds():
-    assert [auto_learning_starts(n) for n in (1, 999, 1000, 1009, 10_000, 55_555, 100_000, 1_000_000)] == [
-        100, 100, 100, 100, 1000, 5555, 10_000, 10_000,
-    ]  # fmt: skip
-    with pytest.raises(ValueError, match="total_timesteps must be an integer >= 1"):
-        auto_learning_starts(0)
-
-
-def test_auto_learning_starts_is_the_same_run_as_its_value_fixed_at_the_first_learn(tmp_path):
-    """ "auto" at a 1500-step budget is the run of learning_starts=150 to the last bit (the warm-up's
-    random actions, the actor's statistics taken on those states, every update); a later learn keeps
-    the value, and so do save and load (before a first learn, "auto" itself is kept)."""
-    small = dict(seed=0, batch_size=16, max_centres=10, policy_kwargs={"net_arch": [16, 16]})
-    unsaved = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts="auto", **small)
-    unsaved.save(tmp_path / "before.zip")
-    assert RKHSSAC.load(tmp_path / "before.zip").learning_starts == "auto"
-    auto = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts="auto", **small).learn(1500)
-    fixed = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts=150, **small).learn(1500)
-    assert auto.learning_starts == 150
-    assert auto._n_updates == fixed._n_updates == 1500 - 150
-    for a, b in zip(auto.policy.state_dict().values(), fixed.policy.state_dict().values(), strict=True):
-        assert th.equal(a, b)
-    other = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts=100, **small).learn(1500)
-    assert not th.equal(other.actor.theta, fixed.actor.theta)  # the warm-up's length changes the run
-    auto.learn(100, reset_num_timesteps=False)
-    assert auto.learning_starts == 150
-    auto.save(tmp_path / "after.zip")
-    assert RKHSSAC.load(tmp_path / "after.zip").learning_starts == 150
-    for bad in ("soon", -1, 2.5):
-        with pytest.raises(ValueError, match="learning_starts must be an integer >= 0 or 'auto'"):
-            RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts=bad)
 
 
 def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_path):

@@ -23,23 +23,7 @@ from sb3_rkhs.rkhs_sac.policies import LOG_STD_BOUNDS, KernelActor, RKHSSACPolic
 #: a refresh takes the statistics and the dictionary on this many replay states per centre of the budget
 REFRESH_STATES_PER_CENTRE = 4
 
-#: ``learning_starts="auto"``: the first ``learn`` call's budget divided by this, within these bounds
-#: (SB3's SAC default and rl_zoo3's SAC setting for the MuJoCo tasks)
-AUTO_WARMUP_DIVISOR = 10
-AUTO_WARMUP_BOUNDS = (100, 10_000)
-
 SelfRKHSSAC = TypeVar("SelfRKHSSAC", bound="RKHSSAC")
-
-
-def auto_learning_starts(total_timesteps: int) -> int:
-    """The warm-up of ``learning_starts="auto"``: a tenth of the budget, at least 100 and at most 10,000.
-
-    :param total_timesteps: the env-step budget of the first ``learn`` call
-    :return: env steps of uniformly random actions before the first gradient step
-    """
-    check_int("total_timesteps", total_timesteps, 1)
-    low, high = AUTO_WARMUP_BOUNDS
-    return min(high, max(low, int(total_timesteps) // AUTO_WARMUP_DIVISOR))
 
 
 def min_q_action_gradient(
@@ -101,10 +85,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         1102; on HalfCheetah-v5 it lowered it, 3160 to 1472, where a run's final depends on
         whether the cheetah flips onto its back)
     :param buffer_size: size of the replay buffer; default 1_000_000
-    :param learning_starts: env steps of uniformly random actions before learning starts, or ``"auto"``: a
-        tenth of the first ``learn`` call's ``total_timesteps``, at least 100 (SB3's SAC default) and at
-        most 10,000 (rl_zoo3's SAC setting for the MuJoCo tasks), fixed at that call and kept by later
-        calls and by ``save``; default 100
+    :param learning_starts: env steps of uniformly random actions before learning starts; default 100
     :param batch_size: minibatch size of each gradient step; default 256
     :param tau: the Polyak coefficient of the target critics; default 0.005
     :param gamma: discount factor; default 0.99
@@ -144,7 +125,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         centre_interval: int = 20,
         refresh_interval: int = 5000,
         buffer_size: int = 1_000_000,
-        learning_starts: int | str = 100,
+        learning_starts: int = 100,
         batch_size: int = 256,
         tau: float = 0.005,
         gamma: float = 0.99,
@@ -173,7 +154,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             env,  # type: ignore[arg-type]  # None when loading, as SB3's own algorithms accept it
             learning_rate,
             buffer_size,
-            learning_starts,  # type: ignore[arg-type]  # "auto" becomes an int at the first learn()
+            learning_starts,
             batch_size,
             tau,
             gamma,
@@ -214,13 +195,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         check_int("refresh_interval", self.refresh_interval, 0)
         check_int("batch_size", self.batch_size, 1)
         check_int("buffer_size", self.buffer_size, 1)
-        if self.learning_starts != "auto":
-            try:
-                check_int("learning_starts", self.learning_starts, 0)
-            except ValueError:
-                raise ValueError(
-                    f"learning_starts must be an integer >= 0 or 'auto', got {self.learning_starts!r}"
-                ) from None
+        check_int("learning_starts", self.learning_starts, 0)
         check_int("target_update_interval", self.target_update_interval, 1)
         if getattr(self, "n_threads", None) is not None:
             check_int("n_threads", self.n_threads, 1)
@@ -382,10 +357,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         progress_bar: bool = False,
     ) -> SelfRKHSSAC:
         """Train for ``total_timesteps`` env steps (see SB3's ``OffPolicyAlgorithm.learn``), with the
-        actor's BLAS limited to ``n_threads``; ``learning_starts="auto"`` is fixed here, from this
-        call's ``total_timesteps``, the first time."""
-        if self.learning_starts == "auto":
-            self.learning_starts = auto_learning_starts(total_timesteps)
+        actor's BLAS limited to ``n_threads``."""
         with threadpool_limits(limits=getattr(self, "n_threads", None)):
             return super().learn(
                 total_timesteps=total_timesteps, callback=callback, log_interval=log_interval, tb_log_name=tb_log_name,
