@@ -342,8 +342,8 @@ def test_the_advantage_scale_is_checked():
     for bad in ("running_mean", 1.0, None):
         with pytest.raises(ValueError, match="advantage_scale must be one of"):
             RKHSActorCritic("RKHSPolicy", TOY, advantage_scale=bad)
-    with pytest.warns(UserWarning, match="advantage_scale='running' changes nothing"):
-        RKHSActorCritic("RKHSPolicy", TOY, advantage_scale="running", normalize_advantage=False)
+    with pytest.warns(UserWarning, match="advantage_scale='batch' changes nothing"):
+        RKHSActorCritic("RKHSPolicy", TOY, advantage_scale="batch", normalize_advantage=False)
 
 
 @pytest.mark.reproducibility

@@ -16,7 +16,7 @@
 # rkhs/MountainCar-v0, the same episodes for every run).
 
 # The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
-# docs/results.md): 16.5, 16.3, 16.7, 16.3, 16.8, 16.8, 16.8, 16.9, 16.6, 16.8 at 10k steps on
+# docs/results.md): 16.4, 16.8, 16.6, 16.9, 16.9, 16.9, 16.3, 16.2, 16.5, 16.9 at 10k steps on
 # seeds 0-9 (IQM 16.7, 98% of the optimum 16.96).
 rkhs/Toy-v0:
   n_timesteps: 10000
@@ -49,12 +49,14 @@ rkhs/MountainCar-v0:
 # 0 of 4; batches of 500 with gamma 0.98: 8 of 10 but 5 of 10 on seeds 10-19. An Optuna search
 # (-optimize, 30 TPE trials of 30k steps on seed 4, 8 pruned; the trust-region space) put its best
 # trials at batches of 512 steps and bandwidth scales 0.53-0.76; this entry takes those two from
-# them: 18 of 20 seeds (0-19) at the target, IQM 361.0 [358.1, 362.8], worst 236.0 (seed 3).
+# them: 18 of 20 seeds (0-19) at the target, IQM 361.0 [358.1, 362.8], worst 236.0 (seed 3), with
+# the constructor's defaults before the running advantage scale and the two-batch value fit; with
+# the current ones, the block below.
 # rkhs/PendulumSwingup-v0 measured (benchmarks/results/suite10/zoo/pendulum_30k/pendulum/rkhs_ac):
 # seeds 0-9; 30k env steps, deterministic evaluation on 20 episodes every 3k steps: final returns
-# 356.80, 361.40, 363.38, 236.02, 366.63, 360.10, 364.81, 358.42, 364.73, 354.52 (mean 348.68,
-# median 360.75 = 98% of the DP optimum 368.8; discounted 66.61). Median curve: 122.7 at 3k, 243.9
-# at 9k, 360.2 at 15k, 359.7 at 18k, 360.5 at 24k, 360.8 at 30k.
+# 363.03, 366.75, 359.23, 363.34, 362.88, 361.59, 365.40, 359.80, 332.91, 362.50 (mean 359.74,
+# median 362.69 = 98% of the DP optimum 368.8; discounted 68.05). Median curve: 116.1 at 3k, 288.8
+# at 9k, 361.8 at 15k, 361.9 at 18k, 362.3 at 24k, 362.7 at 30k.
 rkhs/PendulumSwingup-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
@@ -64,9 +66,9 @@ rkhs/PendulumSwingup-v0:
 
 # rkhs/Quadcopter-v0 measured (benchmarks/results/suite10/zoo/quadcopter_30k/quadcopter/rkhs_ac):
 # seeds 0-9; 30k env steps, deterministic evaluation on 20 episodes every 3k steps: final returns
-# 38.99, 38.29, 38.66, 38.59, 38.55, 37.50, 37.64, 38.53, 38.22, 36.76 (mean 38.17, median 38.41;
-# discounted 28.80). Median curve: 18.8 at 3k, 28.0 at 9k, 33.4 at 15k, 34.3 at 18k, 36.6 at 24k,
-# 38.4 at 30k.
+# 37.93, 39.12, 39.01, 38.79, 39.09, 38.71, 38.15, 38.96, 37.34, 38.84 (mean 38.59, median 38.82;
+# discounted 29.04). Median curve: 12.1 at 3k, 27.9 at 9k, 32.7 at 15k, 35.3 at 18k, 37.9 at 24k,
+# 38.8 at 30k.
 rkhs/Quadcopter-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
@@ -77,10 +79,10 @@ rkhs/Quadcopter-v0:
 # for 500 steps and -283 for 1024), the cut segments bootstrapped by a value function still poor
 # at this budget; gamma 0.95 with step KL 0.01 was the most even (-133, -132, -124).
 # Pendulum-v1 measured (benchmarks/results/suite10/zoo/Pendulum-v1_20k/Pendulum-v1/rkhs_ac): seeds
-# 0-9; 20k env steps, deterministic evaluation on 20 episodes every 2k steps: final returns -140.08,
-# -125.69, -123.58, -208.74, -192.21, -200.76, -132.27, -131.41, -139.11, -129.16 (mean -152.30,
-# median -135.69; discounted -112.06). Median curve: -994.2 at 2k, -549.7 at 6k, -139.6 at 10k,
-# -135.5 at 12k, -137.4 at 16k, -135.7 at 20k.
+# 0-9; 20k env steps, deterministic evaluation on 20 episodes every 2k steps: final returns -124.93,
+# -131.33, -124.75, -125.40, -226.24, -122.47, -137.01, -161.03, -160.09, -132.95 (mean -144.62,
+# median -132.14; discounted -109.12). Median curve: -1019.3 at 2k, -567.6 at 6k, -134.5 at 10k,
+# -133.7 at 12k, -132.6 at 16k, -132.1 at 20k.
 Pendulum-v1:
   n_timesteps: 20000
   policy: 'RKHSPolicy'
@@ -96,9 +98,9 @@ Pendulum-v1:
 # MountainCarContinuous-v0 measured
 # (benchmarks/results/suite10/zoo/MountainCarContinuous-v0_20k/MountainCarContinuous-v0/rkhs_ac):
 # seeds 0-9; 20k env steps, deterministic evaluation on 20 episodes every 2k steps: final returns
-# 93.62, 93.65, -1.57, 91.79, 91.57, 92.60, 92.89, 93.50, 92.68, 93.91 (mean 83.46, median 92.78;
-# discounted 40.91). Median curve: -18.9 at 2k, 16.9 at 6k, 88.0 at 10k, 91.2 at 12k, 92.3 at 16k,
-# 92.8 at 20k.
+# 91.95, 93.35, 91.47, -8.42, 92.57, 93.93, 93.79, -0.08, 93.53, 91.10 (mean 73.32, median 92.26;
+# discounted 39.22). Median curve: -27.9 at 2k, -2.9 at 6k, 88.1 at 10k, 89.8 at 12k, 91.1 at 16k,
+# 92.3 at 20k.
 MountainCarContinuous-v0:
   n_timesteps: 20000
   policy: 'RKHSPolicy'
@@ -108,30 +110,31 @@ MountainCarContinuous-v0:
 # InvertedDoublePendulum-v5 measured
 # (benchmarks/results/suite10/zoo/InvertedDoublePendulum-v5_100k/InvertedDoublePendulum-v5/rkhs_ac):
 # seeds 0-9; 100k env steps, deterministic evaluation on 20 episodes every 10k steps: final returns
-# 8913.06, 8919.09, 8906.68, 8909.82, 7570.27, 6772.37, 9359.71, 9358.80, 8458.08, 9359.42 (mean
-# 8652.73, median 8911.44; discounted 905.06). Median curve: 186.2 at 10k, 532.8 at 30k, 6423.1 at
-# 51k, 9336.7 at 61k, 9122.6 at 81k, 8911.4 at 100k.
+# 9357.03, 8911.84, 7045.89, 7507.37, 7504.72, 8481.75, 8917.68, 8921.21, 8450.23, 8912.50 (mean
+# 8401.02, median 8696.79; discounted 895.55). Median curve: 190.7 at 10k, 764.8 at 30k, 9328.7 at
+# 51k, 8735.4 at 61k, 8916.9 at 81k, 8696.8 at 100k.
 InvertedDoublePendulum-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
 # The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
-# docs/results.md): 20.6, 41.5, 69.4, 44.8, 86.7, 68.9, 67.6, 45.2, 36.4, 42.6 at 100k steps on
-# seeds 0-9 (IQM 51.8). rl_zoo3's gamma for Swimmer did not help (an earlier version, seeds 0-2):
+# docs/results.md): 104.1, 78.7, 103.6, 49.1, 77.5, 41.9, 48.5, 69.2, 41.5, 48.0 at 100k steps on
+# seeds 0-9 (IQM 61.8). rl_zoo3's gamma for Swimmer did not help (an earlier version, seeds 0-2):
 # gamma 0.999 gave 39.5, 25.4, 37.9 and 0.9999 gave 85.9, 29.2, 35.9.
 Swimmer-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
 # The constructor's defaults, measured with them (defaults table of benchmarks/suite_targets.py,
-# docs/results.md): -6.1, -5.8, -5.7, -5.4, -5.3, -6.3, -6.1, -6.0, -5.0, -6.1 at 100k steps on
-# seeds 0-9 (IQM -5.8).
+# docs/results.md): -6.0, -6.4, -6.6, -5.9, -6.2, -6.8, -6.2, -6.5, -6.0, -6.4 at 100k steps on
+# seeds 0-9 (IQM -6.3).
 Reacher-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
 
-# The constructor's defaults (gamma 0.99) leave most seeds lunging once and falling at 100k steps
-# (IQM 569.4 over seeds 0-9; PPO's defaults 1327.6): a fall 100 steps ahead weighs little against
+# The constructor's defaults before the running advantage scale and the two-batch value fit (gamma
+# 0.99) left most seeds lunging once and falling at 100k steps (IQM 569.4 over seeds 0-9; PPO's
+# defaults 1327.6; the current defaults: 1386.0): a fall 100 steps ahead weighs little against
 # the forward reward now. gamma 0.995 alone was chosen on seeds 7-9 (against batches of 2048
 # steps, 800 centres, trust region 0.04): IQM 1743.3 over seeds 0-9 (below). An Optuna search (-optimize, 30
 # TPE trials of 100k steps on seed 4, 11 pruned; gamma 0.912-0.998, lambda 0.8-1, batches of
@@ -141,6 +144,10 @@ Reacher-v5:
 # gamma 0.998, step KL 0.019, trust region 0.026, sigma_lr 0.048, sigma_init 1.4, bandwidth scale
 # 1.8, 200 centres) scored 648.8, 2208.9, 542.0, 449.8 on seeds 0-3, below gamma 0.995 alone on
 # the same seeds, and was dropped.
+# The entry keeps the advantage scale and the value function it was chosen with: on the current
+# defaults (the running scale, 1000 value centres, ridge 1e-4, two batches) gamma 0.995 alone gives
+# 225.2, 2642.9, 711.9, 1768.4, 1020.7, 472.1, 2952.2, 269.2, 661.1, 1934.5 on seeds 0-9 (IQM 1094.8;
+# benchmarks/results/hopper_defaults/gamma_0.995), below the constructor's defaults (IQM 1386.0).
 # Hopper-v5 measured (benchmarks/results/hopper_search/gamma_0.995/Hopper-v5/rkhs_ac): seeds 0-9;
 # 100k env steps, deterministic evaluation on 10 episodes every 10k steps: final returns 1032.26,
 # 1414.69, 2177.19, 2166.62, 1600.89, 1407.95, 1219.07, 2677.67, 2257.66, 1692.59 (mean 1764.66,
@@ -150,3 +157,7 @@ Hopper-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
   gamma: 0.995
+  advantage_scale: batch
+  value_centres: 300
+  value_ridge: 0.001
+  value_batches: 1

@@ -64,26 +64,26 @@ TRUST_REGION: tuple[Hyperparameter, ...] = (
     ),
     Hyperparameter(
         "advantage_scale",
-        "batch",
-        'what the advantages are divided by: ``"batch"``, this batch\'s standard deviation (as PPO normalises), '
-        'or ``"running"``, the root mean square of the standard deviations of every batch so far. The mean\'s '
-        'steps have a fixed KL, so the scale sets σ\'s step alone: with ``"running"`` a batch whose returns '
-        "vary less than the earlier batches' (the action cost of a policy that has not reached the reward yet, or "
-        "no longer does) moves σ less",
+        "running",
+        'what the advantages are divided by: ``"running"``, the root mean square of the standard deviations of '
+        "every batch so far, or ``\"batch\"``, this batch's own (as PPO normalises). The mean's steps have a "
+        'fixed KL, so the scale sets σ\'s step alone: with ``"running"`` a batch whose returns vary less than '
+        "the earlier batches' (the action cost of a policy that has not reached the reward yet, or no longer "
+        "does) moves σ less, which keeps exploring where a reward is rare",
         str,
         ("normalize_advantage", (True,)),
     ),
     Hyperparameter(
         "value_centres",
-        300,
+        1000,
         "the value function is kernel ridge regression on this many of the batch's states (subset of "
         "regressors) plus a linear part",
         int,
     ),
-    Hyperparameter("value_ridge", 1e-3, "ridge of the value function, relative to the standardised targets", float),
+    Hyperparameter("value_ridge", 1e-4, "ridge of the value function, relative to the standardised targets", float),
     Hyperparameter(
         "value_batches",
-        1,
+        2,
         "the value function is fitted on the λ-returns of this many of the latest batches, this one and the ones "
         "before it (their targets as computed then); 1: this batch's alone",
         int,

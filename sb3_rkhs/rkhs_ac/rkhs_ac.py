@@ -110,7 +110,9 @@ class RKHSActorCritic(RKHSMeanMixin, KernelSparsification, TrustRegionActorCriti
     ``sigma_init``). Each iteration:
 
     1. collects ``n_steps`` env steps per env (episodes cross batches, as in PPO);
-    2. estimates GAE(λ) advantages from a kernel value function fitted on its own;
+    2. estimates GAE(λ) advantages from a kernel value function fitted on the λ-returns of the
+       latest ``value_batches`` batches, and divides them by the running scale of every batch's
+       advantages so far (``advantage_scale``);
     3. takes up to ``n_epochs`` natural functional steps of PPO's clipped surrogate in the span of
        the current centres, ``grad_centres`` of the batch's states and the linear part, each of
        mean KL ``step_kl``, stopped at ``target_kl``; σ takes its own natural step on log σ;
