@@ -1,5 +1,10 @@
+# Pinned since these four became other defaults: advantage_scale, value_centres, value_ridge and
+# value_batches, where an entry did not set them, take the values the runs were made with.
 Hopper-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
   gamma: 0.995
   advantage_scale: running
+  value_centres: 300
+  value_ridge: 0.001
+  value_batches: 1

@@ -1,3 +1,5 @@
+# Pinned since these four became other defaults: advantage_scale, value_centres, value_ridge and
+# value_batches, where an entry did not set them, take the values the runs were made with.
 Hopper-v5:
   n_timesteps: 100000
   policy: 'RKHSPolicy'
@@ -10,3 +12,7 @@ Hopper-v5:
   sigma_lr: 0.048
   max_centres: 200
   policy_kwargs: "dict(sigma_init=1.4, bandwidth_scale=1.8)"
+  advantage_scale: batch
+  value_centres: 300
+  value_ridge: 0.001
+  value_batches: 1

@@ -1,4 +1,10 @@
+# Pinned since these four became other defaults: advantage_scale, value_centres, value_ridge and
+# value_batches, where an entry did not set them, take the values the runs were made with.
 rkhs/PendulumSwingup-v0:
   n_timesteps: 30000
   policy: 'RKHSPolicy'
   gamma: 0.98
+  advantage_scale: batch
+  value_centres: 300
+  value_ridge: 0.001
+  value_batches: 1

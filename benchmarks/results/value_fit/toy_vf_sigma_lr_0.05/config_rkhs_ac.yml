@@ -1,3 +1,5 @@
+# Pinned since these four became other defaults: advantage_scale, value_centres, value_ridge and
+# value_batches, where an entry did not set them, take the values the runs were made with.
 rkhs/Toy-v0:
   n_timesteps: 10000
   policy: 'RKHSPolicy'
@@ -5,3 +7,4 @@ rkhs/Toy-v0:
   value_ridge: 0.0001
   value_batches: 2
   sigma_lr: 0.05
+  advantage_scale: batch
