@@ -76,8 +76,8 @@ TRUST_REGION: tuple[Hyperparameter, ...] = (
     Hyperparameter(
         "value_centres",
         1000,
-        "the value function is kernel ridge regression on this many of the batch's states (subset of "
-        "regressors) plus a linear part",
+        "the value function is kernel ridge regression on this many of the fitted states (those of the latest "
+        "``value_batches`` batches; subset of regressors) plus a linear part",
         int,
     ),
     Hyperparameter("value_ridge", 1e-4, "ridge of the value function, relative to the standardised targets", float),
