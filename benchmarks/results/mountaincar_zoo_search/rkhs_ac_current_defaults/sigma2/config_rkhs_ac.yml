@@ -1,0 +1,5 @@
+rkhs/MountainCar-v0:
+  n_timesteps: 100000
+  policy: 'RKHSPolicy'
+  bootstrap_truncated: false
+  policy_kwargs: "dict(sigma_init=2.0)"
