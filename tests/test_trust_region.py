@@ -438,6 +438,52 @@ def test_a_trust_region_step_moves_the_mean_by_the_natural_step_of_kl_step_kl():
     assert gaussian_kl(before, log_sigma, after, log_sigma) == pytest.approx(model.step_kl, rel=1e-3)
 
 
+def _one_step_change(step_kl_scaling: str, rms: float) -> tuple[np.ndarray, float, float]:
+    """The change of the mean at a batch's states after one natural step on advantages of root mean
+    square ``rms``, its KL, and the learner's ``step_kl``."""
+    model = RKHSActorCritic(
+        "RKHSPolicy", TOY, n_steps=80, n_epochs=1, seed=0, sigma_lr=0.0, step_kl_scaling=step_kl_scaling
+    )
+    model.learn(80)
+    (batch,) = collected(model, 1)
+    model._prepare_policy(batch)
+    advantages = np.random.default_rng(4).normal(size=batch.n_steps)
+    advantages = rms * (advantages - advantages.mean()) / advantages.std()
+    before = model.policy.mean(batch.observations)
+    model._trust_region_update(batch, advantages)
+    after = model.policy.mean(batch.observations)
+    log_sigma = model.policy.log_sigma
+    return after - before, gaussian_kl(before, log_sigma, after, log_sigma), model.step_kl
+
+
+@pytest.mark.parametrize("rms", [0.5, 0.1, 2.0])
+def test_advantage_scaled_steps_have_the_kl_of_step_kl_times_the_squared_rms_capped_at_one(rms):
+    """The same batch, the same advantages: a fixed KL moves the mean by the step of KL step_kl whatever
+    the advantages' size; with step_kl_scaling="advantage" the step is min(1, rms) times as long (the
+    KL is quadratic in it), so its KL is step_kl · min(1, rms)²."""
+    fixed, fixed_kl, step_kl = _one_step_change("fixed", rms)
+    scaled, scaled_kl, _ = _one_step_change("advantage", rms)
+    factor = min(1.0, rms)
+    assert fixed_kl == pytest.approx(step_kl, rel=1e-3)
+    assert scaled_kl == pytest.approx(step_kl * factor**2, rel=1e-3)
+    np.testing.assert_allclose(scaled, factor * fixed, rtol=1e-6, atol=1e-9)
+
+
+def test_the_step_kl_scaling_is_the_running_scales_and_is_checked():
+    model = RKHSActorCritic("RKHSPolicy", TOY, step_kl_scaling="advantage", step_kl=0.004)
+    advantages = np.array([-0.3, 0.1, 0.2])  # centred; their root mean square is their std
+    assert model._step_kl(advantages) == pytest.approx(0.004 * np.mean(advantages**2), rel=1e-12)
+    assert model._step_kl(10.0 * advantages) == 0.004
+    assert RKHSActorCritic("RKHSPolicy", TOY, step_kl=0.004)._step_kl(advantages) == 0.004
+    with pytest.raises(ValueError, match="step_kl_scaling must be one of"):
+        RKHSActorCritic("RKHSPolicy", TOY, step_kl_scaling="adaptive")
+    with pytest.raises(ValueError, match="needs normalize_advantage=True"):
+        RKHSActorCritic("RKHSPolicy", TOY, step_kl_scaling="advantage", normalize_advantage=False)
+    with pytest.warns(UserWarning, match="step_kl_scaling='advantage' changes nothing"):
+        batch_scaled = RKHSActorCritic("RKHSPolicy", TOY, step_kl_scaling="advantage", advantage_scale="batch")
+    assert batch_scaled._step_kl(advantages) == batch_scaled.step_kl
+
+
 # ---------------------------------------------------------------------------------------- compression
 def test_backward_elimination_drops_the_column_brute_force_would():
     rng = np.random.default_rng(5)

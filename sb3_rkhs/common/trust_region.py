@@ -34,6 +34,9 @@ from sb3_rkhs.common.validation import check_choice, check_int, check_positive, 
 #: what the advantages can be divided by (see the ``advantage_scale`` hyperparameter)
 ADVANTAGE_SCALES = ("batch", "running")
 
+#: how long the mean's natural steps are (see the ``step_kl_scaling`` hyperparameter)
+STEP_KL_SCALINGS = ("fixed", "advantage")
+
 #: added to the diagonal of the trust region's normal equations, relative to 1 (they are scaled to O(1))
 JITTER = 1e-10
 
@@ -94,6 +97,16 @@ TRUST_REGION: tuple[Hyperparameter, ...] = (
         0.005,
         "the KL of each natural step (mean over the batch's states of the KL between the policies before and after it)",
         float,
+    ),
+    Hyperparameter(
+        "step_kl_scaling",
+        "fixed",
+        '``"fixed"``: every natural step of the mean has the KL ``step_kl``; ``"advantage"``: ``step_kl`` times '
+        "the squared root mean square of the batch's scaled advantages, capped at 1, so that a batch whose "
+        "advantages vary less than the running scale (a policy at the task's ceiling, whose returns differ by "
+        "noise) moves the mean less, where a fixed KL moves it as far as ever in a direction that is mostly noise",
+        str,
+        ("advantage_scale", ("running",)),
     ),
     Hyperparameter(
         "target_kl", 0.02, "the trust region: the steps stop before the KL from the batch's policy exceeds it", float
@@ -238,6 +251,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
     value_batches: int
     n_epochs: int
     step_kl: float
+    step_kl_scaling: str
     target_kl: float
     clip_range: Any
     grad_ridge: float
@@ -269,6 +283,12 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         check_positive("sigma_min", self.sigma_min, "a positive fraction of the action half-range")
         check_real("sigma_lr", self.sigma_lr, 0.0, expected="non-negative and finite")
         check_choice("advantage_scale", self.advantage_scale, ADVANTAGE_SCALES)
+        check_choice("step_kl_scaling", self.step_kl_scaling, STEP_KL_SCALINGS)
+        if self.step_kl_scaling == "advantage" and self.normalize_advantage is False:
+            raise ValueError(
+                "step_kl_scaling='advantage' scales the steps by the normalised advantages' size: it needs "
+                "normalize_advantage=True"
+            )
         for name in ("bootstrap_truncated", "normalize_advantage"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
@@ -319,6 +339,17 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         self.logger.record("train/advantage_scale", scale)
         return (advantages - np.mean(advantages)) / (scale if scale > SCALE_EPS else 1.0)
 
+    def _step_kl(self, advantages: np.ndarray) -> float:
+        """The KL of each of this batch's natural steps of the mean: ``step_kl``, or with
+        ``step_kl_scaling="advantage"`` ``step_kl`` · min(1, rms(Â))², Â the scaled advantages (centred,
+        so their root mean square is their standard deviation).
+
+        :param advantages: (N,) the advantages as the steps use them (centred and scaled)
+        """
+        if self.step_kl_scaling == "fixed" or self.advantage_scale != "running":
+            return self.step_kl
+        return self.step_kl * min(1.0, float(np.std(advantages))) ** 2
+
     # ----------------------------------------------------------------- the representation's hooks
     @abstractmethod
     def _increment_basis(self, batch: EpisodeBatch) -> IncrementBasis:
@@ -341,7 +372,8 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         """Record the representation's ``train/*`` values (norms of the step and of the policy, ...)."""
 
     def _trust_region_update(self, batch: EpisodeBatch, advantages: np.ndarray) -> Any:
-        """Up to ``n_epochs`` natural steps of the mean and of log σ on the batch, each of KL ``step_kl``,
+        """Up to ``n_epochs`` natural steps of the mean and of log σ on the batch, each of KL ``step_kl``
+        (scaled by the advantages' size with ``step_kl_scaling="advantage"``, :meth:`_step_kl`),
         stopped before the KL from the batch's policy exceeds ``target_kl``; then the total step is
         applied to the representation.
 
@@ -372,6 +404,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         clip = self._clip_range(self._current_progress_remaining)
         total = np.zeros((phi.shape[1], policy.action_dim))
         kl, epochs, clipped_fraction = 0.0, 0, 0.0
+        step_kl = self._step_kl(advantages)
         for epoch in range(self.n_epochs):
             sigma = np.exp(log_sigma)
             z = (actions - mean) / sigma
@@ -379,7 +412,7 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
             weights, clipped = clipped_weights(np.exp(log_ratio), advantages, clip)
             coefficients = regression.coefficients(weights, actions - mean)
             delta = phi @ coefficients
-            eta = kl_step(delta, sigma, self.step_kl)
+            eta = kl_step(delta, sigma, step_kl)
             if eta is None:
                 break
             new_mean = mean + eta * delta
@@ -398,5 +431,6 @@ class TrustRegionActorCritic(BaseKernelActorCritic):
         self.logger.record("train/sigma_fraction", float(np.mean(policy.sigma / half)))
         self.logger.record("train/n_epochs", epochs)
         self.logger.record("train/approx_kl", kl)
+        self.logger.record("train/step_kl", step_kl)
         self.logger.record("train/clip_fraction", clipped_fraction)
         return direction
