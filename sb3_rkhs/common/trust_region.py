@@ -70,7 +70,8 @@ TRUST_REGION: tuple[Hyperparameter, ...] = (
         "running",
         'what the advantages are divided by: ``"running"``, the root mean square of the standard deviations of '
         "every batch so far, or ``\"batch\"``, this batch's own (as PPO normalises). The mean's steps have a "
-        'fixed KL, so the scale sets σ\'s step alone: with ``"running"`` a batch whose returns vary less than '
+        'fixed KL (unless ``step_kl_scaling="advantage"``), so the scale sets σ\'s step alone: with '
+        '``"running"`` a batch whose returns vary less than '
         "the earlier batches' (the action cost of a policy that has not reached the reward yet, or no longer "
         "does) moves σ less, which keeps exploring where a reward is rare",
         str,
