@@ -264,6 +264,29 @@ def test_refresh_interval_refreshes_the_actor_and_restarts_its_adam_moments(tmp_
         RKHSSAC("RKHSSACPolicy", PENDULUM, refresh_interval=-1)
 
 
+def test_random_steps_act_as_a_warm_up_does_while_the_learners_already_train(tmp_path):
+    """``random_steps=300`` with ``learning_starts=50``: the first 300 actions are the uniform ones of a
+    300-step warm-up, to the last bit, but the critics and the actor take 250 more gradient steps;
+    below ``learning_starts`` it changes nothing; it is saved, and a negative value is refused."""
+    small = {"seed": 0, "max_centres": 8, "centre_interval": 2}
+    split = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts=50, random_steps=300, **small).learn(400)
+    warm_up = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts=300, **small).learn(400)
+    actions, warm_up_actions = split.replay_buffer.actions[:400, 0], warm_up.replay_buffer.actions[:400, 0]
+    np.testing.assert_array_equal(actions[:300], warm_up_actions[:300])
+    assert not np.allclose(actions[300:], warm_up_actions[300:])  # then each acts with its own actor
+    assert split._n_updates == warm_up._n_updates + 250 and warm_up._n_updates == 100
+    assert split.actor.n_centres == 8 and warm_up.actor.n_centres == 8
+    with pytest.warns(UserWarning, match="random_steps=20 changes nothing"):
+        below = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts=50, random_steps=20, **small).learn(150)
+    default = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_starts=50, **small).learn(150)
+    np.testing.assert_array_equal(below.replay_buffer.actions[:150], default.replay_buffer.actions[:150])
+    np.testing.assert_array_equal(below.actor.theta.detach().numpy(), default.actor.theta.detach().numpy())
+    split.save(tmp_path / "m.zip")
+    assert RKHSSAC.load(tmp_path / "m.zip").random_steps == 300
+    with pytest.raises(ValueError, match="random_steps must be an integer >= 0"):
+        RKHSSAC("RKHSSACPolicy", PENDULUM, random_steps=-1)
+
+
 def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_path):
     model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=100, max_centres=5, centre_interval=2)
     model.set_logger(__import__("stable_baselines3").common.logger.configure(str(tmp_path), ["csv"]))

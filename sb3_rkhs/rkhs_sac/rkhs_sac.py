@@ -1,6 +1,7 @@
 """RKHSSAC: Soft Actor-Critic with a non-parametric kernel actor, trained off-policy by functional
 gradients of SAC's actor objective on replay minibatches."""
 
+import warnings
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -86,6 +87,11 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         whether the cheetah flips onto its back)
     :param buffer_size: size of the replay buffer; default 1_000_000
     :param learning_starts: env steps of uniformly random actions before learning starts; default 100
+    :param random_steps: env steps from the start of training during which the actions stay uniformly
+        random, as in the warm-up, while the critics and the actor already learn from them (from
+        ``learning_starts`` on): Spinning Up's split of its SAC's ``start_steps`` from
+        ``update_after``. A value in (0, ``learning_starts``] changes nothing and warns; default 0 (only
+        the warm-up acts at random)
     :param batch_size: minibatch size of each gradient step; default 256
     :param tau: the Polyak coefficient of the target critics; default 0.005
     :param gamma: discount factor; default 0.99
@@ -126,6 +132,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         refresh_interval: int = 5000,
         buffer_size: int = 1_000_000,
         learning_starts: int = 100,
+        random_steps: int = 0,
         batch_size: int = 256,
         tau: float = 0.005,
         gamma: float = 0.99,
@@ -178,6 +185,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         self.max_centres = max_centres
         self.centre_interval = centre_interval
         self.refresh_interval = refresh_interval
+        self.random_steps = random_steps
         self.ent_coef = ent_coef
         self.target_update_interval = target_update_interval
         self.target_entropy = target_entropy
@@ -186,6 +194,13 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         self._rng: np.random.Generator | None = None
         if _init_setup_model:
             self._setup_model()
+            if 0 < self.random_steps <= self.learning_starts:
+                warnings.warn(
+                    f"random_steps={self.random_steps} changes nothing: the first learning_starts="
+                    f"{self.learning_starts} actions are uniformly random anyway; set random_steps above "
+                    "learning_starts, or 0",
+                    stacklevel=2,
+                )
 
     def _validate_hyperparameters(self) -> None:
         """A ValueError naming each nonsensical hyperparameter (at construction and on load)."""
@@ -196,6 +211,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         check_int("batch_size", self.batch_size, 1)
         check_int("buffer_size", self.buffer_size, 1)
         check_int("learning_starts", self.learning_starts, 0)
+        check_int("random_steps", self.random_steps, 0)
         check_int("target_update_interval", self.target_update_interval, 1)
         if getattr(self, "n_threads", None) is not None:
             check_int("n_threads", self.n_threads, 1)
@@ -226,6 +242,12 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             self.ent_coef_optimizer = th.optim.Adam([self.log_ent_coef], lr=self.lr_schedule(1))
         else:
             self.ent_coef_tensor = th.tensor(float(self.ent_coef), device=self.device)
+
+    def _sample_action(
+        self, learning_starts: int, action_noise: ActionNoise | None = None, n_envs: int = 1
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """SB3's action choice, uniformly random for the first ``max(learning_starts, random_steps)`` steps."""
+        return super()._sample_action(max(learning_starts, self.random_steps), action_noise, n_envs)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> None:
         """SAC's update of the critics and the entropy coefficient, and the functional-gradient step of
