@@ -181,8 +181,13 @@ def _convert_parametric_trial(params: dict[str, Any]) -> dict[str, Any]:
 def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
     """Turn raw sampled values into RKHSSAC keyword arguments.
 
+    A sampled ``random_steps`` at most ``learning_starts`` becomes 0: the warm-up's actions are
+    uniformly random already, so such a value would change nothing (and RKHSSAC warns about it).
+
     :param sampled: the values named as in :func:`sample_rkhs_sac_params` (``trial.params``)
     """
+    learning_starts = int(sampled["learning_starts"])
+    random_steps = int(sampled.get("random_steps", 0))
     return {
         "policy_kwargs": {
             "bandwidth_scale": float(sampled["bandwidth_scale"]),
@@ -195,7 +200,8 @@ def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         "max_centres": int(sampled["max_centres"]),
         "centre_interval": int(sampled["centre_interval"]),
         "batch_size": int(sampled["batch_size"]),
-        "learning_starts": int(sampled["learning_starts"]),
+        "learning_starts": learning_starts,
+        "random_steps": random_steps if random_steps > learning_starts else 0,
         "refresh_interval": int(sampled["refresh_interval"]),
     }
 
@@ -204,8 +210,9 @@ def sample_rkhs_sac_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
     """Sample RKHSSAC's hyperparameters: γ, the critics' and the actor's steps, the dictionary's budget
-    and growth, the minibatch, the random warm-up, the bandwidth scale, the initial σ, whether σ
-    depends on the state and how often the actor is refreshed (0: never).
+    and growth, the minibatch, the random warm-up, the random actions beyond it (``random_steps``,
+    while the learners already train), the bandwidth scale, the initial σ, whether σ depends on the
+    state and how often the actor is refreshed (0: never).
 
     :param trial: the Optuna trial
     :param n_actions: action dimension (unused; part of rl_zoo3's sampler signature)
@@ -221,6 +228,7 @@ def sample_rkhs_sac_params(
         "centre_interval": trial.suggest_categorical("centre_interval", [1, 5, 20, 100]),
         "batch_size": trial.suggest_categorical("batch_size", [64, 128, 256, 512]),
         "learning_starts": trial.suggest_categorical("learning_starts", [100, 1000, 5000]),
+        "random_steps": trial.suggest_categorical("random_steps", [0, 2000, 5000, 10000]),
         "bandwidth_scale": trial.suggest_float("bandwidth_scale", 0.25, 4.0, log=True),
         "sigma_init": trial.suggest_float("sigma_init", 0.1, 2.0, log=True),
         "state_dependent_std": trial.suggest_categorical("state_dependent_std", [False, True]),

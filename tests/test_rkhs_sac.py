@@ -469,6 +469,40 @@ def test_rkhs_sac_is_a_zoo_algorithm_with_a_sampler_and_sweep_configs():
     assert defaults.hyperparams["policy"] == "RKHSSACPolicy"
 
 
+def test_the_optuna_space_samples_random_steps_only_beyond_the_warm_up():
+    """``random_steps`` is sampled, and a value the warm-up already covers becomes 0 (no warning)."""
+    import warnings
+
+    import optuna
+
+    from sb3_rkhs.hyperparams import SAMPLERS, convert_rkhs_sac_params
+
+    sampler, converter = SAMPLERS["rkhs_sac"]
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=1))
+    drawn = []
+    for _ in range(40):
+        trial = study.ask()
+        params = sampler(trial, n_actions=1, n_envs=1, additional_args={})
+        assert params == converter(trial.params)
+        raw, starts = trial.params["random_steps"], params["learning_starts"]
+        assert params["random_steps"] == (raw if raw > starts else 0)
+        drawn.append(params["random_steps"])
+    assert {0, 2000, 5000, 10000} <= set(drawn)
+    base = {
+        "bandwidth_scale": 1.0, "sigma_init": 1.0, "state_dependent_std": False, "one_minus_gamma": 0.01,
+        "learning_rate": 3e-4, "actor_lr": 3e-3, "max_centres": 100, "centre_interval": 20,
+        "batch_size": 64, "refresh_interval": 0,
+    }  # fmt: skip
+    assert convert_rkhs_sac_params({**base, "learning_starts": 5000, "random_steps": 2000})["random_steps"] == 0
+    assert convert_rkhs_sac_params({**base, "learning_starts": 100, "random_steps": 2000})["random_steps"] == 2000
+    assert convert_rkhs_sac_params({**base, "learning_starts": 100})["random_steps"] == 0  # a study from before
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the value that would change nothing is not passed on
+        covered = convert_rkhs_sac_params({**base, "learning_starts": 5000, "random_steps": 5000})
+        model = RKHSSAC("RKHSSACPolicy", PENDULUM, **covered)
+    assert model.random_steps == 0
+
+
 @pytest.mark.parametrize("kernel", ["rbf", "matern32", "laplacian"])
 def test_the_actors_gram_is_the_kernel_of_states_and_centres(kernel):
     rng = np.random.default_rng(3)

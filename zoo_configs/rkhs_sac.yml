@@ -7,8 +7,8 @@
 # These entries run the constructor's defaults at the budgets of the targets in docs/rkhs_sac.md,
 # except rkhs/PendulumSwingup-v0's (tuned) and HalfCheetah-v5's (a longer warm-up); their comments
 # say why. -optimize samples gamma, the critics' and the actor's steps, the dictionary's budget and
-# growth, the minibatch, the warm-up, the bandwidth scale, sigma_init, state_dependent_std and
-# refresh_interval (sb3_rkhs/hyperparams.py).
+# growth, the minibatch, the warm-up, random_steps, the bandwidth scale, sigma_init,
+# state_dependent_std and refresh_interval (sb3_rkhs/hyperparams.py).
 
 Pendulum-v1:
   n_timesteps: 10000
