@@ -18,6 +18,10 @@ The space is local, centred on the ``rkhs2`` MountainCar entry (``--space local`
 bar. ``--space zoo`` uses the zoo's own sampler (:data:`sb3_rkhs.hyperparams.SAMPLERS`), the wide
 space of ``-optimize``; the entry's ``policy_kwargs`` are kept and extended by the sampled ones.
 
+``--fixed NAME=VALUE`` (repeatable) holds one of the space's raw parameters at a value in every
+trial (Optuna's ``PartialFixedSampler``): ``--space zoo --fixed one_minus_gamma=0.01`` searches
+RKHSSAC's space at γ = 0.99, where a setting could be a default for tasks that need that horizon.
+
 Every finished trial is appended to ``RESULTS/trials.jsonl`` (its values, per-seed returns and
 training seconds), and the study lives in ``RESULTS/study.db``, so a second process started with
 the same ``--results`` shares the study (one process per core) and a rerun resumes it.
@@ -27,6 +31,8 @@ before it samples its own.
 
     python benchmarks/seeded_search.py --algo rkhs2 --env rkhs/MountainCar-v0 --n-trials 20 \\
         --results benchmarks/results/mountaincar_zoo_search/seeded
+    python benchmarks/seeded_search.py --algo rkhs_sac --env rkhs/PendulumSwingup-v0 --set defaults \\
+        --space zoo --fixed one_minus_gamma=0.01 --seeds 100,101 --eval-episodes 10 --results R
     python benchmarks/seeded_search.py ... --report   # the best trials so far
 """
 
@@ -35,6 +41,7 @@ import inspect
 import json
 import math
 import time
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -101,6 +108,33 @@ def with_sampled(entry: dict[str, Any], sampled: dict[str, Any]) -> dict[str, An
     :param sampled: constructor keyword arguments from a sampler
     """
     return {**entry, **extending_entry_policy_kwargs(sampled, _as_kwargs(entry.get("policy_kwargs") or {}))}
+
+
+def parse_fixed(items: list[str]) -> dict[str, Any]:
+    """``NAME=VALUE`` items as a dict of raw parameter values (numbers, True/False, or strings).
+
+    :param items: the ``--fixed`` arguments
+    :raises ValueError: on an item without ``=`` or a name given twice
+    """
+    fixed: dict[str, Any] = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep or not name:
+            raise ValueError(f"--fixed takes NAME=VALUE, got {item!r}")
+        if name in fixed:
+            raise ValueError(f"--fixed gives {name} twice")
+        value: Any = text
+        if text in ("True", "False"):
+            value = text == "True"
+        else:
+            for kind in (int, float):
+                try:
+                    value = kind(text)
+                    break
+                except ValueError:
+                    continue
+        fixed[name] = value
+    return fixed
 
 
 def objective(args: argparse.Namespace, entry: dict[str, Any], source: str, log: Path) -> Any:
@@ -209,6 +243,13 @@ def main() -> None:
         help="another search's results folder: its --warm-start-top best complete trials are enqueued after the entry",
     )
     parser.add_argument("--warm-start-top", type=int, default=4)
+    parser.add_argument(
+        "--fixed",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="hold a raw parameter of the space at a value in every trial (repeatable)",
+    )
     parser.add_argument("--report", action="store_true", help="print the best trials and exit")
     parser.add_argument("--top", type=int, default=8)
     args = parser.parse_args()
@@ -218,6 +259,7 @@ def main() -> None:
         raise ValueError("--warm-start enqueues trials of the local space; it needs --space local")
     if args.warm_start is not None and not (args.warm_start / "trials.jsonl").exists():
         raise ValueError(f"--warm-start {args.warm_start} has no trials.jsonl")
+    fixed = parse_fixed(args.fixed)
     args.results.mkdir(parents=True, exist_ok=True)
     log = args.results / "trials.jsonl"
     if args.report:
@@ -230,18 +272,27 @@ def main() -> None:
     storage = optuna.storages.RDBStorage(
         f"sqlite:///{args.results / 'study.db'}", engine_kwargs={"connect_args": {"timeout": 60}}
     )
+    sampler: optuna.samplers.BaseSampler = optuna.samplers.TPESampler(
+        n_startup_trials=args.n_startup_trials, seed=args.sampler_seed
+    )
+    if fixed:
+        with warnings.catch_warnings():  # experimental in name only: stable since Optuna 2.4
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            sampler = optuna.samplers.PartialFixedSampler(fixed, sampler)
     study = optuna.create_study(
         study_name="seeded",
         storage=storage,
         load_if_exists=True,
         direction="maximize",
-        sampler=optuna.samplers.TPESampler(n_startup_trials=args.n_startup_trials, seed=args.sampler_seed),
+        sampler=sampler,
         pruner=optuna.pruners.MedianPruner(n_startup_trials=args.n_startup_trials, n_warmup_steps=1),
     )
     if args.space == "local" and not study.trials:
         for params in first_trials(entry, args.algo, args.warm_start, args.warm_start_top):
             study.enqueue_trial(params)
-    print(f"{args.algo} on {args.env} ({config.source}); seeds {args.seeds}; {args.eval_episodes} evaluation episodes")
+    held = f"; fixed {fixed}" if fixed else ""
+    episodes = f"{args.eval_episodes} evaluation episodes"
+    print(f"{args.algo} on {args.env} ({config.source}); seeds {args.seeds}; {episodes}{held}")
     study.optimize(objective(args, entry, config.source, log), n_trials=args.n_trials)
     report(log, args.top)
 

@@ -80,3 +80,23 @@ def test_a_warm_start_enqueues_the_entry_then_the_other_search_s_best(search, en
     sampled = [search.sample_local(study.ask()) for _ in range(3)]
     assert [s["max_centres"] for s in sampled] == [entry["max_centres"], 50, entry["max_centres"]]
     assert sampled[2]["policy_kwargs"]["sigma_init"] == 2.5
+
+
+@pytest.mark.filterwarnings("ignore::optuna.exceptions.ExperimentalWarning")
+def test_fixed_values_are_parsed_and_hold_in_every_sampled_trial(search):
+    from sb3_rkhs.hyperparams import SAMPLERS
+
+    fixed = search.parse_fixed(["one_minus_gamma=0.01", "max_centres=250", "state_dependent_std=False", "x=abc"])
+    assert fixed == {"one_minus_gamma": 0.01, "max_centres": 250, "state_dependent_std": False, "x": "abc"}
+    assert isinstance(fixed["max_centres"], int)
+    for bad, message in ((["gamma"], "NAME=VALUE"), (["=1"], "NAME=VALUE"), (["a=1", "a=2"], "twice")):
+        with pytest.raises(ValueError, match=message):
+            search.parse_fixed(bad)
+    del fixed["x"]
+    sampler = optuna.samplers.PartialFixedSampler(fixed, optuna.samplers.RandomSampler(seed=0))
+    study = optuna.create_study(sampler=sampler)
+    sample = SAMPLERS["rkhs_sac"][0]
+    drawn = [sample(study.ask(), 1, 1, {}) for _ in range(8)]
+    assert all(d["gamma"] == pytest.approx(0.99) and d["max_centres"] == 250 for d in drawn)
+    assert all(d["policy_kwargs"]["state_dependent_std"] is False for d in drawn)
+    assert len({d["learning_rate"] for d in drawn}) == 8  # the other parameters are still sampled
