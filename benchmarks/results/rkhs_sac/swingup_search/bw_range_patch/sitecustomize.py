@@ -1,0 +1,18 @@
+import os
+_bw = os.environ.get("BW_FIXED")
+if _bw:
+    import numpy as np
+    import torch as th
+    from sb3_rkhs.rkhs_sac import policies as _p
+    _orig = _p.KernelActor.initialize
+    def initialize(self, observations):
+        if self.initialized:
+            return
+        _orig(self, observations)
+        vals = np.array([float(x) if x != "std" else np.nan for x in _bw.split(",")])
+        bw = self._np("bandwidth").copy()
+        bw = np.where(np.isnan(vals), bw, vals * self.bandwidth_scale)
+        self.bandwidth.copy_(th.from_numpy(bw))
+        if os.environ.get("BW_VERBOSE"):
+            print("BW patched", bw, flush=True)
+    _p.KernelActor.initialize = initialize
