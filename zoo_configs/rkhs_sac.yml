@@ -14,26 +14,26 @@ Pendulum-v1:
   n_timesteps: 10000
   policy: 'RKHSSACPolicy'
 
-# Tuned: the best of 11 trials of `-optimize` (TPE, median pruner, 10k steps, seed 0), rounded.
-# Seeds 0-2 at 10k (10 deterministic episodes): 360.9, 360.5, 359.2, 97-98% of the DP optimum
-# (368.8); the defaults score 186.6, 168.1, 170.9. Seeds 0-9: IQM 360.0 [336.3, 360.9], worst 263.7
-# (seed 6), 8 of 10 at >= 95% (benchmarks/results/rkhs_sac/swingup_zoo_10k). The defaults' policy swings up within about 50
-# steps but does not hold the top. The two best trials share a shorter horizon and a faster
-# critic step (the other, stopped with the search, was at 359.8 after 8k steps with gamma 0.942,
-# learning_rate 2.8e-3 and the default bandwidth).
+# Tuned at gamma 0.99 (the default horizon): the best of 11 trials of a seeded Optuna search of
+# -optimize's space with gamma held at 0.99 (benchmarks/seeded_search.py, seeds 100-101, 10k steps).
+# Seeds 0-9 at 10k (10 deterministic episodes): IQM 362.1 [360.6, 363.0], worst 354.5 (seed 6), all
+# ten at >= 95% of the DP optimum (368.8); the defaults score 170.3, 170.6, 153.2 on seeds 0-2
+# (benchmarks/results/rkhs_sac/swingup_search/gamma099_seeded). The entry before (gamma 0.925,
+# learning_rate 1.3e-3, bandwidth_scale 0.47) held 8 of 10. The defaults' policy swings up within
+# about 50 steps but does not hold the top; this entry's faster critic step, larger minibatch,
+# narrow kernel and state-dependent sigma hold it.
 rkhs/PendulumSwingup-v0:
   n_timesteps: 10000
   policy: 'RKHSSACPolicy'
-  gamma: 0.925
-  learning_rate: 0.0013
-  actor_lr: 0.002
-  max_centres: 250
+  learning_rate: 0.001966
+  actor_lr: 0.00258
+  max_centres: 500
   centre_interval: 20
-  batch_size: 256
+  batch_size: 512
   learning_starts: 1000
-  # tuned and measured without the actor's refresh (the default before it became 5000)
+  # tuned and measured without the actor's refresh
   refresh_interval: 0
-  policy_kwargs: "dict(bandwidth_scale=0.47, sigma_init=0.39)"
+  policy_kwargs: "dict(bandwidth_scale=0.2697, sigma_init=0.8056, state_dependent_std=True)"
 
 InvertedPendulum-v5:
   n_timesteps: 20000

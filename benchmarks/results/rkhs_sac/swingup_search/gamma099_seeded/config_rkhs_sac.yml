@@ -1,0 +1,13 @@
+# The best trial (10) of a seeded Optuna search of RKHSSAC's zoo space at gamma 0.99 on the swing-up
+# at 10k (seeds 100, 101: 362.2, 364.3): the defaults with these changes
+rkhs/PendulumSwingup-v0:
+  n_timesteps: 10000
+  policy: 'RKHSSACPolicy'
+  learning_rate: 0.001966
+  actor_lr: 0.00258
+  max_centres: 500
+  centre_interval: 20
+  batch_size: 512
+  learning_starts: 1000
+  refresh_interval: 0
+  policy_kwargs: "dict(bandwidth_scale=0.2697, sigma_init=0.8056, state_dependent_std=True)"
