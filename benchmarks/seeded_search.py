@@ -32,11 +32,12 @@ before it samples its own.
     python benchmarks/seeded_search.py --algo rkhs2 --env rkhs/MountainCar-v0 --n-trials 20 \\
         --results benchmarks/results/mountaincar_zoo_search/seeded
     python benchmarks/seeded_search.py --algo rkhs_sac --env rkhs/PendulumSwingup-v0 --set defaults \\
-        --space zoo --fixed one_minus_gamma=0.01 --seeds 100,101 --eval-episodes 10 --results R
+        --space zoo --fixed one_minus_gamma=0.01 --seeds 100,101 --eval-episodes 10 --timesteps 10000 --results R
     python benchmarks/seeded_search.py ... --report   # the best trials so far
 """
 
 import argparse
+import ast
 import inspect
 import json
 import math
@@ -111,7 +112,7 @@ def with_sampled(entry: dict[str, Any], sampled: dict[str, Any]) -> dict[str, An
 
 
 def parse_fixed(items: list[str]) -> dict[str, Any]:
-    """``NAME=VALUE`` items as a dict of raw parameter values (numbers, True/False, or strings).
+    """``NAME=VALUE`` items as a dict of raw parameter values (Python literals, else strings).
 
     :param items: the ``--fixed`` arguments
     :raises ValueError: on an item without ``=`` or a name given twice
@@ -123,25 +124,30 @@ def parse_fixed(items: list[str]) -> dict[str, Any]:
             raise ValueError(f"--fixed takes NAME=VALUE, got {item!r}")
         if name in fixed:
             raise ValueError(f"--fixed gives {name} twice")
-        value: Any = text
-        if text in ("True", "False"):
-            value = text == "True"
-        else:
-            for kind in (int, float):
-                try:
-                    value = kind(text)
-                    break
-                except ValueError:
-                    continue
-        fixed[name] = value
+        try:
+            fixed[name] = ast.literal_eval(text)
+        except (ValueError, SyntaxError):
+            fixed[name] = text
     return fixed
 
 
-def objective(args: argparse.Namespace, entry: dict[str, Any], source: str, log: Path) -> Any:
+def check_fixed_names(fixed: dict[str, Any], sampled_names: set[str]) -> None:
+    """Raise a ValueError naming the ``--fixed`` names that the space does not sample (they would hold nothing).
+
+    :param fixed: the ``--fixed`` values
+    :param sampled_names: the raw parameter names of a sampled trial
+    """
+    unknown = sorted(set(fixed) - sampled_names)
+    if unknown:
+        raise ValueError(f"--fixed names {unknown} that the space does not sample; it samples {sorted(sampled_names)}")
+
+
+def objective(args: argparse.Namespace, entry: dict[str, Any], source: str, log: Path, fixed: dict[str, Any]) -> Any:
     """The trial's objective: the mean final return over ``args.seeds``, pruned after each seed."""
 
     def score(trial: optuna.Trial) -> float:
         sampled = sample_local(trial) if args.space == "local" else SAMPLERS[args.algo][0](trial, 1, 1, {})
+        check_fixed_names(fixed, set(trial.params))
         hyperparams = with_sampled(entry, sampled)
         returns: list[float] = []
         seconds: list[float] = []
@@ -293,7 +299,7 @@ def main() -> None:
     held = f"; fixed {fixed}" if fixed else ""
     episodes = f"{args.eval_episodes} evaluation episodes"
     print(f"{args.algo} on {args.env} ({config.source}); seeds {args.seeds}; {episodes}{held}")
-    study.optimize(objective(args, entry, config.source, log), n_trials=args.n_trials)
+    study.optimize(objective(args, entry, config.source, log, fixed), n_trials=args.n_trials)
     report(log, args.top)
 
 

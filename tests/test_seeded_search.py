@@ -100,3 +100,6 @@ def test_fixed_values_are_parsed_and_hold_in_every_sampled_trial(search):
     assert all(d["gamma"] == pytest.approx(0.99) and d["max_centres"] == 250 for d in drawn)
     assert all(d["policy_kwargs"]["state_dependent_std"] is False for d in drawn)
     assert len({d["learning_rate"] for d in drawn}) == 8  # the other parameters are still sampled
+    search.check_fixed_names(fixed, set(study.trials[0].params))
+    with pytest.raises(ValueError, match=r"\['gamma'\] that the space does not sample"):
+        search.check_fixed_names({"gamma": 0.99}, set(study.trials[0].params))
