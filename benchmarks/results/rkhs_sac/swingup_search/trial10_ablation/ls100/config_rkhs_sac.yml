@@ -1,0 +1,12 @@
+# trial 10 of the gamma 0.99 swing-up search with learning_starts=100 (the default)
+rkhs/PendulumSwingup-v0:
+  n_timesteps: 10000
+  policy: 'RKHSSACPolicy'
+  learning_rate: 0.001966
+  actor_lr: 0.00258
+  max_centres: 500
+  centre_interval: 20
+  batch_size: 512
+  learning_starts: 100
+  refresh_interval: 0
+  policy_kwargs: "dict(bandwidth_scale=0.2697, sigma_init=0.8056, state_dependent_std=True)"
