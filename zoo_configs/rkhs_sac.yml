@@ -20,8 +20,9 @@ Pendulum-v1:
 # ten at >= 95% of the DP optimum (368.8); the defaults score 170.3, 170.6, 153.2 on seeds 0-2
 # (benchmarks/results/rkhs_sac/swingup_search/gamma099_seeded). The entry before (gamma 0.925,
 # learning_rate 1.3e-3, bandwidth_scale 0.47) held 8 of 10. The defaults' policy swings up within
-# about 50 steps but does not hold the top; this entry's faster critic step, larger minibatch,
-# narrow kernel and state-dependent sigma hold it.
+# about 50 steps but does not hold the top; of this entry's changes the faster critic step and
+# the narrow kernel are what hold it (put back one at a time, each other change leaves seeds
+# 0-1 within 5 of the entry's returns; benchmarks/results/rkhs_sac/swingup_search/trial10_ablation).
 rkhs/PendulumSwingup-v0:
   n_timesteps: 10000
   policy: 'RKHSSACPolicy'
