@@ -287,6 +287,44 @@ def test_random_steps_act_as_a_warm_up_does_while_the_learners_already_train(tmp
         RKHSSAC("RKHSSACPolicy", PENDULUM, random_steps=-1)
 
 
+def test_early_learning_rate_is_the_critics_step_for_the_first_early_steps_then_the_schedule(tmp_path):
+    """``early_learning_rate=1e-2`` for ``early_steps=250``: the first 249 steps (whose updates come
+    before the 250th) are those of a run with ``learning_rate=1e-2`` to the last bit (same actions,
+    same critics), then the critics and α take ``learning_rate``'s step, logged as
+    ``train/learning_rate``; it is saved and counts on after a load; a half-given pair is refused."""
+    small = {"seed": 0, "max_centres": 8, "centre_interval": 2, "learning_starts": 50}
+    # each model is built just before it learns: SB3's replay buffer samples from numpy's global generator
+    fast = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_rate=1e-2, **small).learn(249)
+    early = RKHSSAC("RKHSSACPolicy", PENDULUM, learning_rate=1e-3, early_learning_rate=1e-2, early_steps=250, **small)
+    early.set_logger(__import__("stable_baselines3").common.logger.configure(str(tmp_path), ["csv"]))
+    early.learn(249, log_interval=1)
+    assert early.critic.optimizer.param_groups[0]["lr"] == 1e-2 == early.ent_coef_optimizer.param_groups[0]["lr"]
+    np.testing.assert_array_equal(early.replay_buffer.actions[:249], fast.replay_buffer.actions[:249])
+    for mine, theirs in zip(early.critic.parameters(), fast.critic.parameters(), strict=True):
+        th.testing.assert_close(mine, theirs, rtol=0, atol=0)
+    early.save(tmp_path / "m.zip")
+    early.learn(201, reset_num_timesteps=False, log_interval=1)
+    assert early.critic.optimizer.param_groups[0]["lr"] == 1e-3 == early.ent_coef_optimizer.param_groups[0]["lr"]
+    fast.learn(201, reset_num_timesteps=False)
+    assert not np.allclose(early.replay_buffer.actions[250:450], fast.replay_buffer.actions[250:450])
+    logged = [line.split(",") for line in (tmp_path / "progress.csv").read_text().splitlines()]
+    column = logged[0].index("train/learning_rate")
+    assert [float(row[column]) for row in logged[1:]] == [1e-2, 1e-3]  # the episodes ending at 200 and 400
+    loaded = RKHSSAC.load(tmp_path / "m.zip")
+    assert (loaded.early_learning_rate, loaded.early_steps, loaded.num_timesteps) == (1e-2, 250, 249)
+    assert loaded.critic_learning_rate() == 1e-2
+    loaded.num_timesteps = 250
+    assert loaded.critic_learning_rate() == loaded.lr_schedule(1.0) == 1e-3
+    with pytest.raises(ValueError, match="early_steps=100 needs early_learning_rate"):
+        RKHSSAC("RKHSSACPolicy", PENDULUM, early_steps=100)
+    with pytest.raises(ValueError, match=r"early_learning_rate=0\.01 needs early_steps >= 1"):
+        RKHSSAC("RKHSSACPolicy", PENDULUM, early_learning_rate=1e-2)
+    with pytest.raises(ValueError, match="early_learning_rate must be"):
+        RKHSSAC("RKHSSACPolicy", PENDULUM, early_learning_rate=float("nan"), early_steps=100)
+    with pytest.raises(ValueError, match="early_steps must be an integer >= 0"):
+        RKHSSAC("RKHSSACPolicy", PENDULUM, early_learning_rate=1e-2, early_steps=-5)
+
+
 def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_path):
     model = RKHSSAC("RKHSSACPolicy", PENDULUM, seed=0, learning_starts=100, max_centres=5, centre_interval=2)
     model.set_logger(__import__("stable_baselines3").common.logger.configure(str(tmp_path), ["csv"]))

@@ -12,7 +12,7 @@ from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.noise import ActionNoise
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
-from stable_baselines3.common.utils import polyak_update
+from stable_baselines3.common.utils import polyak_update, update_learning_rate
 from threadpoolctl import threadpool_limits
 from torch.nn import functional as F
 
@@ -73,6 +73,12 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     :param policy: ``"RKHSSACPolicy"`` or the class
     :param env: the environment (Box observations and a bounded Box action space)
     :param learning_rate: the critics' (and the entropy coefficient's) Adam step, a float or a schedule; default 3e-4
+    :param early_learning_rate: the critics' (and the entropy coefficient's) Adam step in the updates
+        made while fewer than ``early_steps`` env steps have been taken, in place of ``learning_rate``
+        (None: ``learning_rate`` throughout). It counts env steps, not the progress of a ``learn``
+        call, so a run's start is the same whatever its budget; default None
+    :param early_steps: the env steps for which ``early_learning_rate`` holds (0 with
+        ``early_learning_rate`` None); default 0
     :param actor_lr: the actor's Adam step in its RKHS coordinates; default 3e-3
     :param max_centres: the actor dictionary's budget; default 500
     :param centre_interval: gradient steps between two new dictionary centres; default 20
@@ -126,6 +132,8 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         policy: str | type[RKHSSACPolicy],
         env: GymEnv | str | None,
         learning_rate: float | Schedule = 3e-4,
+        early_learning_rate: float | None = None,
+        early_steps: int = 0,
         actor_lr: float = 3e-3,
         max_centres: int = 500,
         centre_interval: int = 20,
@@ -180,6 +188,8 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
             support_multi_env=True,
             sde_support=False,
         )
+        self.early_learning_rate = early_learning_rate
+        self.early_steps = early_steps
         self.actor_lr = actor_lr
         self.n_threads = n_threads
         self.max_centres = max_centres
@@ -205,6 +215,16 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
     def _validate_hyperparameters(self) -> None:
         """A ValueError naming each nonsensical hyperparameter (at construction and on load)."""
         check_positive("actor_lr", self.actor_lr)
+        check_int("early_steps", self.early_steps, 0)
+        if self.early_learning_rate is None and self.early_steps:
+            raise ValueError(f"early_steps={self.early_steps} needs early_learning_rate (the critics' step then)")
+        if self.early_learning_rate is not None:
+            check_positive("early_learning_rate", self.early_learning_rate)
+            if not self.early_steps:
+                raise ValueError(
+                    f"early_learning_rate={self.early_learning_rate} needs early_steps >= 1 (the env steps it "
+                    "holds for), got 0"
+                )
         check_int("max_centres", self.max_centres, 1)
         check_int("centre_interval", self.centre_interval, 1)
         check_int("refresh_interval", self.refresh_interval, 0)
@@ -243,6 +263,24 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         else:
             self.ent_coef_tensor = th.tensor(float(self.ent_coef), device=self.device)
 
+    def critic_learning_rate(self) -> float:
+        """The critics' (and the entropy coefficient's) Adam step now: ``early_learning_rate`` while
+        fewer than ``early_steps`` env steps have been taken, then ``learning_rate``'s schedule."""
+        if self.early_learning_rate is not None and self.num_timesteps < self.early_steps:
+            return float(self.early_learning_rate)
+        return float(self.lr_schedule(self._current_progress_remaining))
+
+    def _update_learning_rate(self, optimizers: list[th.optim.Optimizer] | th.optim.Optimizer) -> None:
+        """SB3's update of the optimizers' step, and its ``train/learning_rate`` log, with
+        :meth:`critic_learning_rate` in place of the schedule alone.
+
+        :param optimizers: an optimizer or a list of them
+        """
+        learning_rate = self.critic_learning_rate()
+        self.logger.record("train/learning_rate", learning_rate)
+        for optimizer in optimizers if isinstance(optimizers, list) else [optimizers]:
+            update_learning_rate(optimizer, learning_rate)
+
     def _sample_action(
         self, learning_starts: int, action_noise: ActionNoise | None = None, n_envs: int = 1
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -258,7 +296,7 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         """
         assert self.replay_buffer is not None and self._rng is not None
         self.policy.set_training_mode(True)
-        # the critics' (and α's) learning rate follows the schedule; the actor's step is actor_lr
+        # the critics' (and α's) step: early_learning_rate, then the schedule; the actor's step is actor_lr
         self._update_learning_rate(
             [self.critic.optimizer, *([self.ent_coef_optimizer] if self.ent_coef_optimizer else [])]
         )
