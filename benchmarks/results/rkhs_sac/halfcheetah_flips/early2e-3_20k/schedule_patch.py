@@ -1,4 +1,5 @@
 """Scratch: RKHSSAC's critic step as a step schedule in env steps, from SCHED="hi,lo,switch"."""
+
 import os
 
 _spec = os.environ.get("SCHED")
