@@ -183,11 +183,16 @@ def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
 
     A sampled ``random_steps`` at most ``learning_starts`` becomes 0: the warm-up's actions are
     uniformly random already, so such a value would change nothing (and RKHSSAC warns about it).
+    Likewise a sampled ``early_steps`` at most ``learning_starts`` becomes 0 with
+    ``early_learning_rate`` None: no update is made in those steps. A trial of a study from before
+    these values were sampled gets 0 for both steps counts.
 
     :param sampled: the values named as in :func:`sample_rkhs_sac_params` (``trial.params``)
     """
     learning_starts = int(sampled["learning_starts"])
     random_steps = int(sampled.get("random_steps", 0))
+    early_steps = int(sampled.get("early_steps", 0))
+    early = early_steps > learning_starts
     return {
         "policy_kwargs": {
             "bandwidth_scale": float(sampled["bandwidth_scale"]),
@@ -196,6 +201,8 @@ def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
         },
         "gamma": 1.0 - float(sampled["one_minus_gamma"]),
         "learning_rate": float(sampled["learning_rate"]),
+        "early_learning_rate": float(sampled["early_learning_rate"]) if early else None,
+        "early_steps": early_steps if early else 0,
         "actor_lr": float(sampled["actor_lr"]),
         "max_centres": int(sampled["max_centres"]),
         "centre_interval": int(sampled["centre_interval"]),
@@ -209,7 +216,8 @@ def convert_rkhs_sac_params(sampled: dict[str, Any]) -> dict[str, Any]:
 def sample_rkhs_sac_params(
     trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict[str, Any]
 ) -> dict[str, Any]:
-    """Sample RKHSSAC's hyperparameters: γ, the critics' and the actor's steps, the dictionary's budget
+    """Sample RKHSSAC's hyperparameters: γ, the critics' and the actor's steps, the critics' step in
+    the first env steps and for how many (``early_learning_rate``, ``early_steps``), the dictionary's budget
     and growth, the minibatch, the random warm-up, the random actions beyond it (``random_steps``,
     while the learners already train), the bandwidth scale, the initial σ, whether σ depends on the
     state and how often the actor is refreshed (0: never).
@@ -233,6 +241,9 @@ def sample_rkhs_sac_params(
         "sigma_init": trial.suggest_float("sigma_init", 0.1, 2.0, log=True),
         "state_dependent_std": trial.suggest_categorical("state_dependent_std", [False, True]),
         "refresh_interval": trial.suggest_categorical("refresh_interval", [0, 5000, 20000]),
+        # last, so that the values above are drawn as in the studies made before these two were sampled
+        "early_learning_rate": trial.suggest_float("early_learning_rate", 3e-4, 3e-3, log=True),
+        "early_steps": trial.suggest_categorical("early_steps", [0, 10000, 20000, 40000]),
     }
     trial.set_user_attr("gamma", 1.0 - sampled["one_minus_gamma"])
     return convert_rkhs_sac_params(sampled)

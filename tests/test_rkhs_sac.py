@@ -323,6 +323,10 @@ def test_early_learning_rate_is_the_critics_step_for_the_first_early_steps_then_
         RKHSSAC("RKHSSACPolicy", PENDULUM, early_learning_rate=float("nan"), early_steps=100)
     with pytest.raises(ValueError, match="early_steps must be an integer >= 0"):
         RKHSSAC("RKHSSACPolicy", PENDULUM, early_learning_rate=1e-2, early_steps=-5)
+    with pytest.warns(
+        UserWarning, match="early_steps=100 changes nothing: no update is made before learning_starts=100 "
+    ):
+        RKHSSAC("RKHSSACPolicy", PENDULUM, early_learning_rate=1e-2, early_steps=100, learning_starts=100)
 
 
 def test_learning_keeps_the_dictionary_within_its_budget_and_logs_sacs_keys(tmp_path):
@@ -508,7 +512,8 @@ def test_rkhs_sac_is_a_zoo_algorithm_with_a_sampler_and_sweep_configs():
 
 
 def test_the_optuna_space_samples_random_steps_only_beyond_the_warm_up():
-    """``random_steps`` is sampled, and a value the warm-up already covers becomes 0 (no warning)."""
+    """``random_steps`` and ``early_steps`` are sampled, and a value the warm-up already covers becomes 0
+    (with ``early_learning_rate`` None; no warning)."""
     import warnings
 
     import optuna
@@ -517,7 +522,7 @@ def test_the_optuna_space_samples_random_steps_only_beyond_the_warm_up():
 
     sampler, converter = SAMPLERS["rkhs_sac"]
     study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=1))
-    drawn = []
+    drawn, early_drawn, early_seen = [], [], []
     for _ in range(40):
         trial = study.ask()
         params = sampler(trial, n_actions=1, n_envs=1, additional_args={})
@@ -525,7 +530,14 @@ def test_the_optuna_space_samples_random_steps_only_beyond_the_warm_up():
         raw, starts = trial.params["random_steps"], params["learning_starts"]
         assert params["random_steps"] == (raw if raw > starts else 0)
         drawn.append(params["random_steps"])
+        raw_early, raw_rate = trial.params["early_steps"], trial.params["early_learning_rate"]
+        early = raw_early > starts  # an early phase within the warm-up changes nothing: it is dropped
+        assert (params["early_steps"], params["early_learning_rate"]) == ((raw_early, raw_rate) if early else (0, None))
+        early_drawn.append(params["early_steps"])
+        early_seen.append((params["early_steps"], params["early_learning_rate"]))
     assert {0, 2000, 5000, 10000} <= set(drawn)
+    assert {0, 10000, 20000, 40000} <= set(early_drawn)
+    assert any(rate is not None for _, rate in early_seen) and any(rate is None for _, rate in early_seen)
     base = {
         "bandwidth_scale": 1.0, "sigma_init": 1.0, "state_dependent_std": False, "one_minus_gamma": 0.01,
         "learning_rate": 3e-4, "actor_lr": 3e-3, "max_centres": 100, "centre_interval": 20,
@@ -534,11 +546,19 @@ def test_the_optuna_space_samples_random_steps_only_beyond_the_warm_up():
     assert convert_rkhs_sac_params({**base, "learning_starts": 5000, "random_steps": 2000})["random_steps"] == 0
     assert convert_rkhs_sac_params({**base, "learning_starts": 100, "random_steps": 2000})["random_steps"] == 2000
     assert convert_rkhs_sac_params({**base, "learning_starts": 100})["random_steps"] == 0  # a study from before
+    before = convert_rkhs_sac_params({**base, "learning_starts": 100})
+    assert (before["early_steps"], before["early_learning_rate"]) == (0, None)
+    early = convert_rkhs_sac_params({**base, "learning_starts": 100, "early_steps": 20000, "early_learning_rate": 2e-3})
+    assert (early["early_steps"], early["early_learning_rate"]) == (20000, 2e-3)
+    late = convert_rkhs_sac_params({**base, "learning_starts": 5000, "early_steps": 5000, "early_learning_rate": 2e-3})
+    assert (late["early_steps"], late["early_learning_rate"]) == (0, None)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the value that would change nothing is not passed on
-        covered = convert_rkhs_sac_params({**base, "learning_starts": 5000, "random_steps": 5000})
+        covered = convert_rkhs_sac_params(
+            {**base, "learning_starts": 5000, "random_steps": 5000, "early_steps": 5000, "early_learning_rate": 2e-3}
+        )
         model = RKHSSAC("RKHSSACPolicy", PENDULUM, **covered)
-    assert model.random_steps == 0
+    assert model.random_steps == 0 and model.early_steps == 0 and model.early_learning_rate is None
 
 
 @pytest.mark.parametrize("kernel", ["rbf", "matern32", "laplacian"])

@@ -78,7 +78,8 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         (None: ``learning_rate`` throughout). It counts env steps, not the progress of a ``learn``
         call, so a run's start is the same whatever its budget; default None
     :param early_steps: the env steps for which ``early_learning_rate`` holds (0 with
-        ``early_learning_rate`` None); default 0
+        ``early_learning_rate`` None). A value in (0, ``learning_starts``] changes nothing, as no
+        update is made before ``learning_starts`` steps, and warns; default 0
     :param actor_lr: the actor's Adam step in its RKHS coordinates; default 3e-3
     :param max_centres: the actor dictionary's budget; default 500
     :param centre_interval: gradient steps between two new dictionary centres; default 20
@@ -204,13 +205,19 @@ class RKHSSAC(ClearLoadErrors, OffPolicyAlgorithm):
         self._rng: np.random.Generator | None = None
         if _init_setup_model:
             self._setup_model()
-            if 0 < self.random_steps <= self.learning_starts:
-                warnings.warn(
-                    f"random_steps={self.random_steps} changes nothing: the first learning_starts="
-                    f"{self.learning_starts} actions are uniformly random anyway; set random_steps above "
-                    "learning_starts, or 0",
-                    stacklevel=2,
-                )
+            starts = self.learning_starts
+            changes_nothing = {  # a steps count within the warm-up, and why it changes nothing there
+                "random_steps": f"the first learning_starts={starts} actions are uniformly random anyway",
+                "early_steps": f"no update is made before learning_starts={starts} env steps",
+            }
+            for name, why in changes_nothing.items():
+                value = getattr(self, name)
+                if 0 < value <= starts:
+                    extra = " (with early_learning_rate None)" if name == "early_steps" else ""
+                    warnings.warn(
+                        f"{name}={value} changes nothing: {why}; set {name} above learning_starts, or 0{extra}",
+                        stacklevel=2,
+                    )
 
     def _validate_hyperparameters(self) -> None:
         """A ValueError naming each nonsensical hyperparameter (at construction and on load)."""
